@@ -1,0 +1,72 @@
+# Locate the Debian packages railmodal depends on. A missing one stops the
+# configuration with the name of the Debian package to install
+# (scripts/setup installs all of them).
+
+macro(railmodal_require found what package)
+  if(NOT ${found})
+    message(FATAL_ERROR "railmodal: ${what} not found. Install the Debian package '${package}' "
+                        "(or run scripts/setup as root).")
+  endif()
+endmacro()
+
+find_package(Eigen3 3.4 QUIET NO_MODULE)
+railmodal_require(Eigen3_FOUND "Eigen 3.4" libeigen3-dev)
+
+find_package(HDF5 QUIET COMPONENTS C)
+railmodal_require(HDF5_FOUND "HDF5 (C library)" libhdf5-dev)
+
+find_package(OpenMP QUIET COMPONENTS CXX)
+railmodal_require(OpenMP_CXX_FOUND "OpenMP" "g++ (libgomp)")
+
+find_package(nlohmann_json 3 QUIET)
+railmodal_require(nlohmann_json_FOUND "nlohmann JSON" nlohmann-json3-dev)
+
+find_package(CLI11 QUIET)
+railmodal_require(CLI11_FOUND "CLI11" libcli11-dev)
+
+find_package(tomlplusplus QUIET)
+railmodal_require(tomlplusplus_FOUND "toml++" libtomlplusplus-dev)
+
+find_package(OpenSSL QUIET)
+railmodal_require(OpenSSL_FOUND "OpenSSL (SHA-256 of artifact inputs)" libssl-dev)
+
+set(BLA_VENDOR OpenBLAS)
+find_package(BLAS QUIET)
+railmodal_require(BLAS_FOUND "OpenBLAS" libopenblas-dev)
+find_package(LAPACK QUIET)
+railmodal_require(LAPACK_FOUND "LAPACK (OpenBLAS)" libopenblas-dev)
+find_path(LAPACKE_INCLUDE_DIR lapacke.h)
+find_library(LAPACKE_LIBRARY lapacke)
+railmodal_require(LAPACKE_LIBRARY "LAPACKE (C interface to LAPACK)" liblapacke-dev)
+add_library(railmodal::lapacke INTERFACE IMPORTED)
+target_include_directories(railmodal::lapacke INTERFACE ${LAPACKE_INCLUDE_DIR})
+target_link_libraries(railmodal::lapacke INTERFACE ${LAPACKE_LIBRARY} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
+
+# SuiteSparse 5.x ships no CMake configuration: find the headers and libraries.
+find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse)
+foreach(lib umfpack cholmod amd colamd camd ccolamd suitesparseconfig)
+  find_library(SUITESPARSE_${lib}_LIBRARY ${lib})
+  railmodal_require(SUITESPARSE_${lib}_LIBRARY "SuiteSparse library ${lib}" libsuitesparse-dev)
+  list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${lib}_LIBRARY})
+endforeach()
+railmodal_require(SUITESPARSE_INCLUDE_DIR "SuiteSparse headers (umfpack.h)" libsuitesparse-dev)
+add_library(railmodal::suitesparse INTERFACE IMPORTED)
+target_include_directories(railmodal::suitesparse INTERFACE ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(railmodal::suitesparse INTERFACE ${SUITESPARSE_LIBRARIES} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
+
+find_library(ARPACK_LIBRARY arpack)
+railmodal_require(ARPACK_LIBRARY "ARPACK-ng" libarpack2-dev)
+add_library(railmodal::arpack INTERFACE IMPORTED)
+target_link_libraries(railmodal::arpack INTERFACE ${ARPACK_LIBRARY} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
+
+find_path(GMSH_INCLUDE_DIR gmsh.h)
+find_library(GMSH_LIBRARY gmsh)
+railmodal_require(GMSH_LIBRARY "gmsh SDK" libgmsh-dev)
+add_library(railmodal::gmsh INTERFACE IMPORTED)
+target_include_directories(railmodal::gmsh INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(railmodal::gmsh INTERFACE ${GMSH_LIBRARY})
+
+if(RAILMODAL_BUILD_TESTS)
+  find_package(GTest QUIET)
+  railmodal_require(GTest_FOUND "GoogleTest" libgtest-dev)
+endif()

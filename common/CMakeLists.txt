@@ -1,0 +1,12 @@
+# railmodal_common: what every stage uses (artifact I/O, stage-tool scaffolding, logging, version).
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version.hpp @ONLY)
+add_library(railmodal_common
+  artifact.cpp
+  hdf5_util.cpp
+  log.cpp
+  stage_tool.cpp
+)
+target_include_directories(railmodal_common PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(railmodal_common
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11
+  PRIVATE hdf5::hdf5 OpenSSL::Crypto)

@@ -1,0 +1,677 @@
+// HDF5 implementation of the artifact writer and reader (docs/artifacts.md,
+// "Conventions"). The on-disk layout is chosen so that h5py/scipy read every
+// dataset without reshaping: row-major dense, {r, i} complex, CSC groups.
+#include "common/artifact.hpp"
+
+#include <fcntl.h>
+#include <openssl/evp.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "common/hdf5_util.hpp"
+#include "common/version.hpp"
+
+namespace railmodal::io {
+
+namespace {
+
+using h5::Handle;
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RowMajorComplexMatrix =
+    Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+std::string quoted(const std::filesystem::path& path) {
+  std::string text = "'";  // appended, not "'" + path: GCC 12 warns falsely (-Wrestrict) on the latter
+  text += path.string();
+  return text += "'";
+}
+
+std::string system_error_text() {
+  return std::strerror(errno);
+}
+
+InputError destination_exists(const std::filesystem::path& destination) {
+  return InputError("output " + quoted(destination) + " exists (use --overwrite to replace it)");
+}
+
+// Rethrows an HDF5 helper's std::runtime_error with the caller's context.
+template <class Action>
+void with_context(const std::string& context, Action&& action) {
+  try {
+    action();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(context + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+std::string sha256_of_file(const std::filesystem::path& path) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), std::fclose);
+  if (!file) throw InputError("cannot read input " + quoted(path) + ": " + system_error_text());
+  std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> context(EVP_MD_CTX_new(), EVP_MD_CTX_free);
+  if (!context || EVP_DigestInit_ex(context.get(), EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("OpenSSL: cannot initialise SHA-256");
+  std::vector<unsigned char> block(1 << 20);
+  std::size_t got = 0;
+  while ((got = std::fread(block.data(), 1, block.size(), file.get())) > 0)
+    EVP_DigestUpdate(context.get(), block.data(), got);
+  if (std::ferror(file.get())) throw InputError("cannot read input " + quoted(path) + ": read error");
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  EVP_DigestFinal_ex(context.get(), digest, &length);
+  static constexpr char hex[] = "0123456789abcdef";
+  std::string text;
+  for (unsigned int i = 0; i < length; ++i) {
+    text += hex[digest[i] >> 4];
+    text += hex[digest[i] & 0xf];
+  }
+  return text;
+}
+
+std::string created_by(const std::string& tool_name) {
+  return "railmodal-" + tool_name + " " + project_version;
+}
+
+void check_destination(const std::filesystem::path& destination, Overwrite overwrite) {
+  const std::filesystem::path directory =
+      destination.parent_path().empty() ? std::filesystem::path(".") : destination.parent_path();
+  if (!std::filesystem::is_directory(directory))
+    throw InputError("cannot write " + quoted(destination) + ": directory " + quoted(directory) +
+                     " does not exist");
+  if (std::filesystem::is_directory(destination))
+    throw InputError("cannot write " + quoted(destination) + ": it is a directory");
+  if (overwrite == Overwrite::refuse && std::filesystem::exists(destination))
+    throw destination_exists(destination);
+}
+
+// ---------------------------------------------------------------------------
+// Writer
+
+namespace {
+
+// ".<name>.tmp-<pid>-<random>": hidden, in the destination's directory (so
+// the final rename stays within one file system), never mistaken for it.
+std::filesystem::path temporary_name(const std::filesystem::path& destination) {
+  std::random_device entropy;
+  std::ostringstream name;
+  name << "." << destination.filename().string() << ".tmp-" << getpid() << "-" << std::hex << entropy();
+  return destination.parent_path() / name.str();
+}
+
+void fsync_path(const std::filesystem::path& path, int flags) {
+  const int descriptor = ::open(path.c_str(), flags);
+  if (descriptor < 0 || ::fsync(descriptor) != 0) {
+    const std::string reason = system_error_text();
+    if (descriptor >= 0) ::close(descriptor);
+    throw std::runtime_error("cannot sync " + quoted(path) + ": " + reason);
+  }
+  ::close(descriptor);
+}
+
+// Renames the finished file over the destination. With Overwrite::refuse the
+// rename itself refuses an existing destination (no window between check and
+// rename) where the file system supports RENAME_NOREPLACE.
+void move_into_place(const std::filesystem::path& temporary, const std::filesystem::path& destination,
+                     Overwrite overwrite) {
+  if (overwrite == Overwrite::refuse) {
+    if (::renameat2(AT_FDCWD, temporary.c_str(), AT_FDCWD, destination.c_str(), RENAME_NOREPLACE) == 0)
+      return;
+    const int error = errno;
+    if (error == EEXIST) throw destination_exists(destination);
+    if (error != EINVAL && error != ENOSYS && error != ENOTSUP)
+      throw std::runtime_error("cannot rename " + quoted(temporary) + " to " + quoted(destination) + ": " +
+                               std::strerror(error));
+    check_destination(destination, overwrite);  // no RENAME_NOREPLACE here: check, then rename
+  }
+  if (std::rename(temporary.c_str(), destination.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + quoted(temporary) + " to " + quoted(destination) + ": " +
+                             system_error_text());
+}
+
+// Chunks for write_compressed: at most 32 columns (mode truncation reads the
+// leading columns, see read_columns) and whole row blocks up to 1 MiB (the
+// default HDF5 chunk cache), so a chunk is read and inflated once.
+std::vector<hsize_t> chunk_dimensions(hsize_t rows, hsize_t cols) {
+  constexpr hsize_t chunk_bytes = 1 << 20;
+  constexpr hsize_t max_chunk_columns = 32;
+  const hsize_t chunk_cols = std::min(cols, max_chunk_columns);
+  const hsize_t chunk_rows = std::clamp<hsize_t>(chunk_bytes / (sizeof(double) * chunk_cols), 1, rows);
+  return {chunk_rows, chunk_cols};
+}
+
+}  // namespace
+
+struct ArtifactWriter::Impl {
+  std::filesystem::path destination;
+  std::filesystem::path temporary;
+  Overwrite overwrite;
+  Handle file;
+  bool committed = false;
+
+  ~Impl() {
+    if (committed) return;
+    file.reset();
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+  }
+
+  std::string context(const std::string& name) const {
+    return "cannot write " + (name.empty() ? "" : "'" + name + "' to ") + quoted(destination);
+  }
+
+  void require_open() const {
+    if (committed) throw std::logic_error("artifact " + quoted(destination) + " already committed");
+  }
+
+  void create_file() {
+    h5::silence_errors();
+    temporary = temporary_name(destination);
+    Handle access = h5::checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, context(""));
+    // Strong close: commit()'s H5Fclose really closes the file, even were an object handle left open.
+    h5::check(H5Pset_fclose_degree(access.get(), H5F_CLOSE_STRONG), context(""));
+    const hid_t id = H5Fcreate(temporary.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, access.get());
+    if (id < 0) throw InputError(context("") + ": " + h5::last_error());
+    file = Handle(id, H5Fclose);
+  }
+
+  void write_header(const ArtifactHeader& header) {
+    nlohmann::json inputs = nlohmann::json::array();
+    for (const InputRecord& input : header.inputs)
+      inputs.push_back({{"path", input.path}, {"sha256", input.sha256}});
+    with_context(context(""), [&] {
+      h5::write_string_attribute(file.get(), "schema", header.schema);
+      h5::write_int64_attribute(file.get(), "schema_version", header.schema_version);
+      h5::write_string_attribute(file.get(), "created_by", header.created_by);
+      h5::write_string_attribute(file.get(), "parameters", header.parameters.dump());
+      h5::write_string_attribute(file.get(), "inputs", inputs.dump());
+    });
+  }
+
+  // Creates dataset `name` with dimensions `dims` ({} = scalar), writes
+  // `data` (row-major, in `memory_type`) and its units.
+  void write_array(const std::string& name, hid_t file_type, hid_t memory_type,
+                   const std::vector<hsize_t>& dims, const void* data, const std::string& units,
+                   hid_t creation = H5P_DEFAULT) {
+    require_open();
+    if (h5::exists(file.get(), name))
+      throw std::logic_error(context(name) + ": a dataset or group of that name was already written");
+    with_context(context(name), [&] {
+      Handle space = dims.empty()
+                         ? h5::checked(H5Screate(H5S_SCALAR), H5Sclose, "dataspace")
+                         : h5::checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                                       H5Sclose, "dataspace");
+      Handle links = h5::intermediate_groups();
+      Handle dataset = h5::checked(
+          H5Dcreate2(file.get(), name.c_str(), file_type, space.get(), links.get(), creation, H5P_DEFAULT),
+          H5Dclose, "create");
+      if (H5Sget_simple_extent_npoints(space.get()) > 0)
+        h5::check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write");
+      h5::write_string_attribute(dataset.get(), "units", units);
+    });
+  }
+
+  void create_group(const std::string& name, const std::string& units) {
+    require_open();
+    if (h5::exists(file.get(), name))
+      throw std::logic_error(context(name) + ": a dataset or group of that name was already written");
+    with_context(context(name), [&] {
+      Handle links = h5::intermediate_groups();
+      Handle group = h5::checked(H5Gcreate2(file.get(), name.c_str(), links.get(), H5P_DEFAULT, H5P_DEFAULT),
+                                 H5Gclose, "create group");
+      h5::write_string_attribute(group.get(), "units", units);
+    });
+  }
+
+  Handle object(const std::string& name) const {
+    Handle object = h5::open_object(file.get(), name.empty() ? "/" : name);
+    if (!object.valid())
+      throw std::logic_error(context(name) + ": no such dataset or group (write it first)");
+    return object;
+  }
+
+  void commit() {
+    require_open();
+    if (!file.reset()) throw std::runtime_error(context("") + ": closing failed: " + h5::last_error());
+    fsync_path(temporary, O_RDONLY);
+    move_into_place(temporary, destination, overwrite);
+    committed = true;
+    // Makes the rename itself durable; the artifact is complete either way.
+    try {
+      fsync_path(destination.parent_path().empty() ? "." : destination.parent_path(), O_RDONLY | O_DIRECTORY);
+    } catch (const std::runtime_error&) {
+    }
+  }
+};
+
+ArtifactWriter::ArtifactWriter(std::filesystem::path destination, const std::string& schema,
+                               int schema_version, const std::string& tool_name,
+                               const nlohmann::json& parameters,
+                               const std::vector<std::filesystem::path>& inputs, Overwrite overwrite)
+    : impl_(std::make_unique<Impl>()) {
+  check_destination(destination, overwrite);
+  ArtifactHeader header{schema, schema_version, created_by(tool_name), parameters, {}};
+  for (const std::filesystem::path& input : inputs)
+    header.inputs.push_back({input.string(), sha256_of_file(input)});
+  impl_->destination = std::move(destination);
+  impl_->overwrite = overwrite;
+  impl_->create_file();
+  impl_->write_header(header);
+}
+
+ArtifactWriter::~ArtifactWriter() = default;
+
+void ArtifactWriter::write(const std::string& name, const Eigen::MatrixXd& value, const std::string& units) {
+  const RowMajorMatrix row_major = value;
+  impl_->write_array(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                     {static_cast<hsize_t>(value.rows()), static_cast<hsize_t>(value.cols())},
+                     row_major.data(), units);
+}
+
+void ArtifactWriter::write(const std::string& name, const Eigen::MatrixXcd& value, const std::string& units) {
+  const RowMajorComplexMatrix row_major = value;
+  // std::complex<double> is laid out as {real, imag}: exactly the compound.
+  Handle complex = h5::complex_type();
+  impl_->write_array(name, complex.get(), complex.get(),
+                     {static_cast<hsize_t>(value.rows()), static_cast<hsize_t>(value.cols())},
+                     row_major.data(), units);
+}
+
+void ArtifactWriter::write(const std::string& name, const Eigen::VectorXd& value, const std::string& units) {
+  impl_->write_array(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(value.size())},
+                     value.data(), units);
+}
+
+void ArtifactWriter::write(const std::string& name, const Eigen::VectorXi& value, const std::string& units) {
+  const std::vector<std::int64_t> wide(value.data(), value.data() + value.size());
+  impl_->write_array(name, H5T_STD_I64LE, H5T_NATIVE_INT64, {wide.size()}, wide.data(), units);
+}
+
+void ArtifactWriter::write(const std::string& name, const Eigen::SparseMatrix<double>& value,
+                           const std::string& units) {
+  Eigen::SparseMatrix<double> csc = value;
+  csc.makeCompressed();
+  const Eigen::Index nnz = csc.nonZeros();
+  const std::vector<std::int64_t> indices(csc.innerIndexPtr(), csc.innerIndexPtr() + nnz);
+  const std::vector<std::int64_t> indptr(csc.outerIndexPtr(), csc.outerIndexPtr() + csc.cols() + 1);
+  const std::vector<std::int64_t> shape{csc.rows(), csc.cols()};
+  impl_->create_group(name, units);
+  impl_->write_array(name + "/data", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(nnz)},
+                     csc.valuePtr(), units);
+  impl_->write_array(name + "/indices", H5T_STD_I64LE, H5T_NATIVE_INT64, {indices.size()}, indices.data(),
+                     "index");
+  impl_->write_array(name + "/indptr", H5T_STD_I64LE, H5T_NATIVE_INT64, {indptr.size()}, indptr.data(),
+                     "index");
+  impl_->write_array(name + "/shape", H5T_STD_I64LE, H5T_NATIVE_INT64, {shape.size()}, shape.data(), "1");
+}
+
+void ArtifactWriter::write_scalar(const std::string& name, double value, const std::string& units) {
+  impl_->write_array(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value, units);
+}
+
+void ArtifactWriter::write_compressed(const std::string& name, const Eigen::MatrixXd& value,
+                                      const std::string& units) {
+  const hsize_t rows = static_cast<hsize_t>(value.rows());
+  const hsize_t cols = static_cast<hsize_t>(value.cols());
+  if (rows == 0 || cols == 0) return write(name, value, units);  // HDF5 chunks cannot be empty
+  const std::vector<hsize_t> chunk = chunk_dimensions(rows, cols);
+  Handle creation = h5::checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, impl_->context(name));
+  with_context(impl_->context(name), [&] {
+    h5::check(H5Pset_chunk(creation.get(), 2, chunk.data()), "chunking");
+    h5::check(H5Pset_shuffle(creation.get()), "shuffle filter");  // byte planes of doubles deflate better
+    h5::check(H5Pset_deflate(creation.get(), 4), "deflate filter");
+  });
+  const RowMajorMatrix row_major = value;
+  impl_->write_array(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {rows, cols}, row_major.data(), units,
+                     creation.get());
+}
+
+void ArtifactWriter::set_attribute(const std::string& object, const std::string& key,
+                                   const std::string& value) {
+  impl_->require_open();
+  with_context(impl_->context(object),
+               [&] { h5::write_string_attribute(impl_->object(object).get(), key, value); });
+}
+
+void ArtifactWriter::set_attribute(const std::string& object, const std::string& key, double value) {
+  impl_->require_open();
+  with_context(impl_->context(object),
+               [&] { h5::write_double_attribute(impl_->object(object).get(), key, value); });
+}
+
+void ArtifactWriter::set_attribute(const std::string& object, const std::string& key, long long value) {
+  impl_->require_open();
+  with_context(impl_->context(object),
+               [&] { h5::write_int64_attribute(impl_->object(object).get(), key, value); });
+}
+
+void ArtifactWriter::commit() {
+  impl_->commit();
+}
+
+// ---------------------------------------------------------------------------
+// Reader
+
+namespace {
+
+// Does a dataset of `found` elements serve a read of `expected` ones?
+bool accepts(h5::ElementKind expected, h5::ElementKind found) {
+  // A real read takes integers too (e.g. a hand-written numpy array); complex and real never mix.
+  if (expected == h5::ElementKind::real)
+    return found == h5::ElementKind::real || found == h5::ElementKind::integer;
+  return found == expected;
+}
+
+std::string describe_rank(std::size_t rank) {
+  switch (rank) {
+    case 0:
+      return "a scalar";
+    case 1:
+      return "a vector (rank 1)";
+    case 2:
+      return "a matrix (rank 2)";
+    default:
+      return "an array of rank " + std::to_string(rank);
+  }
+}
+
+std::string describe_extent(Eigen::Index extent) {
+  return extent < 0 ? "any" : std::to_string(extent);
+}
+
+}  // namespace
+
+struct ArtifactReader::Impl {
+  std::filesystem::path path;
+  Handle file;
+  ArtifactHeader header;
+
+  // "file 'x.h5' <problem>"
+  [[noreturn]] void fail_file(const std::string& problem) const {
+    throw InputError("file " + quoted(path) + " " + problem);
+  }
+  // "file 'x.h5', dataset 'a/b': <problem>" ("file 'x.h5': ..." for the root)
+  [[noreturn]] void fail(const std::string& name, const std::string& problem) const {
+    throw InputError("file " + quoted(path) + (name.empty() ? "" : ", dataset '" + name + "'") + ": " +
+                     problem);
+  }
+
+  void open(int min_version, int max_version, const std::string& expected_schema) {
+    h5::silence_errors();
+    if (!std::filesystem::exists(path)) fail_file("does not exist");
+    if (std::filesystem::is_directory(path)) fail_file("is a directory, expected an HDF5 artifact");
+    const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+    if (is_hdf5 < 0) fail_file("cannot be read: " + h5::last_error());
+    if (is_hdf5 == 0) fail_file("is not an HDF5 file");
+    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id < 0) fail_file("cannot be opened: " + h5::last_error());
+    file = Handle(id, H5Fclose);
+    read_header(expected_schema, min_version, max_version);
+  }
+
+  std::string required_string(const std::string& key) const {
+    if (h5::attribute_kind(file.get(), key) != h5::AttributeKind::string)
+      fail_file("has no string attribute '" + key + "': not a railmodal artifact");
+    return h5::read_string_attribute(file.get(), key);
+  }
+
+  nlohmann::json required_json(const std::string& key) const {
+    try {
+      return nlohmann::json::parse(required_string(key));
+    } catch (const nlohmann::json::exception& e) {
+      fail_file("has an attribute '" + key + "' that is not valid JSON: " + e.what());
+    }
+  }
+
+  void read_header(const std::string& expected_schema, int min_version, int max_version) {
+    header.schema = required_string("schema");
+    if (header.schema != expected_schema)
+      fail_file("is a " + header.schema + " artifact, expected " + expected_schema);
+    if (h5::attribute_kind(file.get(), "schema_version") != h5::AttributeKind::integer)
+      fail_file("has no integer attribute 'schema_version'");
+    const long long version = h5::read_int64_attribute(file.get(), "schema_version");
+    if (version < min_version || version > max_version)
+      fail_file("is " + header.schema + " version " + std::to_string(version) +
+                "; this reader supports version" +
+                (min_version == max_version
+                     ? " " + std::to_string(min_version)
+                     : "s " + std::to_string(min_version) + " to " + std::to_string(max_version)));
+    header.schema_version = static_cast<int>(version);
+    header.created_by = required_string("created_by");
+    header.parameters = required_json("parameters");
+    const nlohmann::json inputs = required_json("inputs");
+    if (!inputs.is_array()) fail_file("has an attribute 'inputs' that is not a JSON list");
+    for (const nlohmann::json& input : inputs) {
+      if (!input.is_object() || !input.contains("path") || !input.contains("sha256") ||
+          !input["path"].is_string() || !input["sha256"].is_string())
+        fail_file("has an 'inputs' entry that is not {\"path\": ..., \"sha256\": ...}: " + input.dump());
+      header.inputs.push_back({input["path"].get<std::string>(), input["sha256"].get<std::string>()});
+    }
+  }
+
+  Handle open_object(const std::string& name) const {
+    Handle object = h5::open_object(file.get(), name.empty() ? "/" : name);
+    if (!object.valid()) fail(name, "no such dataset or group");
+    return object;
+  }
+
+  // Opens `name` as a dataset of `expect`ed elements and, unless rank < 0,
+  // of that rank; returns it with its dimensions.
+  std::pair<Handle, std::vector<hsize_t>> open_dataset(const std::string& name, h5::ElementKind expect,
+                                                       int rank) const {
+    Handle dataset = open_object(name);
+    if (h5::kind(dataset.get()) != H5I_DATASET) fail(name, "is a group, expected a dataset");
+    const h5::ElementKind kind = h5::element_kind(dataset.get());
+    if (!accepts(expect, kind))
+      fail(name, std::string("is ") + h5::describe(kind) + ", expected " + h5::describe(expect));
+    std::vector<hsize_t> dims = h5::dimensions(dataset.get());
+    if (rank >= 0 && dims.size() != static_cast<std::size_t>(rank))
+      fail(name, "is " + describe_rank(dims.size()) + ", expected " +
+                     describe_rank(static_cast<std::size_t>(rank)));
+    return {std::move(dataset), std::move(dims)};
+  }
+
+  void check_shape(const std::string& name, const std::vector<hsize_t>& dims, Eigen::Index rows,
+                   Eigen::Index cols) const {
+    const bool rows_ok = rows < 0 || dims[0] == static_cast<hsize_t>(rows);
+    const bool cols_ok = cols < 0 || dims[1] == static_cast<hsize_t>(cols);
+    if (!rows_ok || !cols_ok)
+      fail(name, "expected " + describe_extent(rows) + " x " + describe_extent(cols) + ", found " +
+                     std::to_string(dims[0]) + " x " + std::to_string(dims[1]));
+  }
+
+  void check_size(const std::string& name, hsize_t size, Eigen::Index expected) const {
+    if (expected >= 0 && size != static_cast<hsize_t>(expected))
+      fail(name, "expected " + std::to_string(expected) + " entries, found " + std::to_string(size));
+  }
+
+  // Reads the whole dataset (or, with a selection, part of it) into `buffer`.
+  void read(const std::string& name, const Handle& dataset, hid_t memory_type, void* buffer, hsize_t count,
+            hid_t memory_space = H5S_ALL, hid_t file_space = H5S_ALL) const {
+    if (count == 0) return;
+    if (H5Dread(dataset.get(), memory_type, memory_space, file_space, H5P_DEFAULT, buffer) < 0)
+      fail(name, "cannot be read: " + h5::last_error());
+  }
+
+  template <class Matrix>
+  Matrix read_dense(const std::string& name, h5::ElementKind expect, hid_t memory_type, Eigen::Index rows,
+                    Eigen::Index cols) const {
+    auto [dataset, dims] = open_dataset(name, expect, 2);
+    check_shape(name, dims, rows, cols);
+    Eigen::Matrix<typename Matrix::Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major(
+        dims[0], dims[1]);
+    read(name, dataset, memory_type, row_major.data(), dims[0] * dims[1]);
+    return row_major;
+  }
+
+  // A rank-1 dataset (of `size` entries unless -1) read as `memory_type` into a Vector.
+  template <class Vector>
+  Vector read_1d(const std::string& name, h5::ElementKind expect, hid_t memory_type,
+                 Eigen::Index size) const {
+    auto [dataset, dims] = open_dataset(name, expect, 1);
+    check_size(name, dims[0], size);
+    Vector values(dims[0]);
+    read(name, dataset, memory_type, values.data(), dims[0]);
+    return values;
+  }
+
+  std::vector<std::int64_t> read_int64(const std::string& name, Eigen::Index size) const {
+    return read_1d<std::vector<std::int64_t>>(name, h5::ElementKind::integer, H5T_NATIVE_INT64, size);
+  }
+
+  Eigen::SparseMatrix<double> read_sparse(const std::string& name) const;
+};
+
+// CSC as scipy writes it: indptr from 0 to nnz, row indices in range; rows
+// within a column may be unsorted or repeated (summed, as scipy does).
+Eigen::SparseMatrix<double> ArtifactReader::Impl::read_sparse(const std::string& name) const {
+  if (h5::kind(open_object(name).get()) != H5I_GROUP)
+    fail(name, "is a dataset, expected a sparse matrix group (data, indices, indptr, shape)");
+  const std::vector<std::int64_t> shape = read_int64(name + "/shape", 2);
+  constexpr std::int64_t max_extent = std::numeric_limits<int>::max();
+  if (shape[0] < 0 || shape[1] < 0 || shape[0] > max_extent || shape[1] > max_extent)
+    fail(name + "/shape", "invalid shape " + std::to_string(shape[0]) + " x " + std::to_string(shape[1]));
+  const auto data =
+      read_1d<std::vector<double>>(name + "/data", h5::ElementKind::real, H5T_NATIVE_DOUBLE, -1);
+  const auto nnz = static_cast<std::int64_t>(data.size());
+  const std::vector<std::int64_t> indices = read_int64(name + "/indices", nnz);
+  const std::vector<std::int64_t> indptr = read_int64(name + "/indptr", shape[1] + 1);
+  if (indptr.front() != 0 || indptr.back() != nnz)
+    fail(name + "/indptr", "must run from 0 to nnz = " + std::to_string(nnz));
+  for (std::int64_t col = 0; col < shape[1]; ++col)
+    if (indptr[col + 1] < indptr[col]) fail(name + "/indptr", "decreases at column " + std::to_string(col));
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(data.size());
+  for (std::int64_t col = 0; col < shape[1]; ++col) {
+    for (std::int64_t k = indptr[col]; k < indptr[col + 1]; ++k) {
+      if (indices[k] < 0 || indices[k] >= shape[0])
+        fail(name + "/indices", "row index " + std::to_string(indices[k]) + " out of range for " +
+                                    std::to_string(shape[0]) + " rows");
+      entries.emplace_back(static_cast<int>(indices[k]), static_cast<int>(col), data[k]);
+    }
+  }
+  Eigen::SparseMatrix<double> matrix(shape[0], shape[1]);
+  matrix.setFromTriplets(entries.begin(), entries.end());
+  return matrix;
+}
+
+ArtifactReader::ArtifactReader(std::filesystem::path path, const std::string& expected_schema,
+                               int min_version, int max_version)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->path = std::move(path);
+  impl_->open(min_version, max_version, expected_schema);
+}
+
+ArtifactReader::~ArtifactReader() = default;
+
+const ArtifactHeader& ArtifactReader::header() const {
+  return impl_->header;
+}
+
+const std::filesystem::path& ArtifactReader::path() const {
+  return impl_->path;
+}
+
+bool ArtifactReader::has(const std::string& name) const {
+  return h5::exists(impl_->file.get(), name);
+}
+
+Eigen::MatrixXd ArtifactReader::read_matrix(const std::string& name, Eigen::Index rows,
+                                            Eigen::Index cols) const {
+  return impl_->read_dense<Eigen::MatrixXd>(name, h5::ElementKind::real, H5T_NATIVE_DOUBLE, rows, cols);
+}
+
+Eigen::MatrixXcd ArtifactReader::read_complex_matrix(const std::string& name, Eigen::Index rows,
+                                                     Eigen::Index cols) const {
+  Handle complex = h5::complex_type();
+  return impl_->read_dense<Eigen::MatrixXcd>(name, h5::ElementKind::complex, complex.get(), rows, cols);
+}
+
+Eigen::VectorXd ArtifactReader::read_vector(const std::string& name, Eigen::Index size) const {
+  return impl_->read_1d<Eigen::VectorXd>(name, h5::ElementKind::real, H5T_NATIVE_DOUBLE, size);
+}
+
+Eigen::VectorXi ArtifactReader::read_index_vector(const std::string& name, Eigen::Index size) const {
+  const std::vector<std::int64_t> wide = impl_->read_int64(name, size);
+  Eigen::VectorXi values(wide.size());
+  for (std::size_t i = 0; i < wide.size(); ++i) {
+    if (wide[i] < std::numeric_limits<int>::min() || wide[i] > std::numeric_limits<int>::max())
+      impl_->fail(name,
+                  "entry " + std::to_string(i) + " = " + std::to_string(wide[i]) + " exceeds the int range");
+    values[static_cast<Eigen::Index>(i)] = static_cast<int>(wide[i]);
+  }
+  return values;
+}
+
+Eigen::SparseMatrix<double> ArtifactReader::read_sparse(const std::string& name, Eigen::Index rows,
+                                                        Eigen::Index cols) const {
+  Eigen::SparseMatrix<double> matrix = impl_->read_sparse(name);
+  impl_->check_shape(name, {static_cast<hsize_t>(matrix.rows()), static_cast<hsize_t>(matrix.cols())}, rows,
+                     cols);
+  return matrix;
+}
+
+double ArtifactReader::read_scalar(const std::string& name) const {
+  auto [dataset, dims] = impl_->open_dataset(name, h5::ElementKind::real, -1);
+  if (!(dims.empty() || (dims.size() == 1 && dims[0] == 1)))
+    impl_->fail(name, "is " + describe_rank(dims.size()) + ", expected a scalar");
+  double value = 0;
+  impl_->read(name, dataset, H5T_NATIVE_DOUBLE, &value, 1);
+  return value;
+}
+
+Eigen::MatrixXd ArtifactReader::read_columns(const std::string& name, Eigen::Index first,
+                                             Eigen::Index count) const {
+  auto [dataset, dims] = impl_->open_dataset(name, h5::ElementKind::real, 2);
+  const auto stored = static_cast<Eigen::Index>(dims[1]);
+  if (first < 0 || count < 0 || first + count > stored)
+    impl_->fail(name, "columns [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                          ") requested, " + std::to_string(stored) + " stored");
+  RowMajorMatrix block(dims[0], count);
+  if (block.size() == 0) return block;
+  // Row-major storage: the column range is the hyperslab rows x [first, first+count).
+  const hsize_t start[2] = {0, static_cast<hsize_t>(first)};
+  const hsize_t extent[2] = {dims[0], static_cast<hsize_t>(count)};
+  Handle file_space = h5::checked(H5Dget_space(dataset.get()), H5Sclose, "dataspace");
+  Handle memory_space = h5::checked(H5Screate_simple(2, extent, nullptr), H5Sclose, "dataspace");
+  if (H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, extent, nullptr) < 0)
+    impl_->fail(name, "cannot select columns: " + h5::last_error());
+  impl_->read(name, dataset, H5T_NATIVE_DOUBLE, block.data(), dims[0] * count, memory_space.get(),
+              file_space.get());
+  return block;
+}
+
+std::string ArtifactReader::units(const std::string& name) const {
+  const std::optional<std::string> units = string_attribute(name, "units");
+  if (!units) impl_->fail(name, "has no 'units' attribute");
+  return *units;
+}
+
+std::optional<std::string> ArtifactReader::string_attribute(const std::string& object,
+                                                            const std::string& key) const {
+  Handle handle = impl_->open_object(object);
+  const h5::AttributeKind kind = h5::attribute_kind(handle.get(), key);
+  if (kind == h5::AttributeKind::missing) return std::nullopt;
+  if (kind != h5::AttributeKind::string) impl_->fail(object, "attribute '" + key + "' is not a string");
+  return h5::read_string_attribute(handle.get(), key);
+}
+
+std::optional<double> ArtifactReader::numeric_attribute(const std::string& object,
+                                                        const std::string& key) const {
+  Handle handle = impl_->open_object(object);
+  const h5::AttributeKind kind = h5::attribute_kind(handle.get(), key);
+  if (kind == h5::AttributeKind::missing) return std::nullopt;
+  if (kind != h5::AttributeKind::integer && kind != h5::AttributeKind::real)
+    impl_->fail(object, "attribute '" + key + "' is not a number");
+  return h5::read_double_attribute(handle.get(), key);
+}
+
+}  // namespace railmodal::io

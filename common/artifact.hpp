@@ -1,0 +1,172 @@
+// HDF5 artifacts exchanged between the stages (docs/artifacts.md).
+//
+// Every artifact carries root attributes: schema, schema_version, created_by,
+// parameters (JSON text), inputs (JSON list of {path, sha256}), and every
+// dataset a `units` attribute. Dense matrices are stored row-major with HDF5
+// shape (rows, cols), so h5py reads them as they are; complex values as the
+// compound {r, i} that h5py maps to complex128. Sparse matrices are groups in
+// CSC form (data, indices, indptr, shape), as scipy.sparse.csc_matrix takes.
+//
+// Integer vectors are int64 on disk; a scalar is a 0-d (HDF5 scalar
+// dataspace) dataset, h5py: f["x"][()]; the reader also takes a 1-element
+// vector. Compressed matrices are chunked in blocks of at most 32 columns
+// (and <= 1 MiB), shuffled and deflated (level 4), so read_columns() of the
+// leading modes decompresses only their chunks.
+//
+// Writes are atomic: the writer fills a temporary file
+// ".<name>.tmp-<pid>-<random>" in the destination directory and commit()
+// closes, fsyncs and renames it over the destination; a writer destroyed
+// without commit() removes its temporary file.
+//
+// Errors: a bad input file or dataset is an InputError naming file and
+// dataset; a failure of HDF5 while writing is a std::runtime_error naming the
+// destination and dataset. HDF5's own error stack is never printed.
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <complex>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace railmodal::io {
+
+struct InputRecord {
+  std::string path;
+  std::string sha256;
+};
+
+struct ArtifactHeader {
+  std::string schema;  // e.g. "railmodal.beam_mesh"
+  int schema_version = 0;
+  std::string created_by;     // "railmodal-eigs 0.1.0"
+  nlohmann::json parameters;  // every option that shaped the artifact
+  std::vector<InputRecord> inputs;
+};
+
+// SHA-256 of a file's bytes, lower-case hex. Throws InputError if unreadable.
+std::string sha256_of_file(const std::filesystem::path& path);
+
+// "railmodal-<tool> <project version>"
+std::string created_by(const std::string& tool_name);
+
+enum class Overwrite { refuse, replace };
+
+// Throws InputError when `destination` cannot become an artifact: its
+// directory is missing, it is a directory, or it exists and `overwrite` is
+// refuse. The writer calls it; a tool may call it before long work to fail
+// early.
+void check_destination(const std::filesystem::path& destination, Overwrite overwrite);
+
+class ArtifactWriter {
+ public:
+  // Records the inputs' SHA-256. With Overwrite::refuse an existing
+  // destination is an InputError (nothing a user made is overwritten
+  // silently); the check is repeated at commit().
+  ArtifactWriter(std::filesystem::path destination, const std::string& schema, int schema_version,
+                 const std::string& tool_name, const nlohmann::json& parameters,
+                 const std::vector<std::filesystem::path>& inputs, Overwrite overwrite);
+  ~ArtifactWriter();
+  ArtifactWriter(const ArtifactWriter&) = delete;
+  ArtifactWriter& operator=(const ArtifactWriter&) = delete;
+
+  // Dataset names may contain '/', intermediate groups are created. Writing
+  // a name twice is a std::logic_error.
+  void write(const std::string& name, const Eigen::MatrixXd& value, const std::string& units);
+  void write(const std::string& name, const Eigen::MatrixXcd& value, const std::string& units);
+  void write(const std::string& name, const Eigen::VectorXd& value, const std::string& units);
+  void write(const std::string& name, const Eigen::VectorXi& value, const std::string& units);
+  void write(const std::string& name, const Eigen::SparseMatrix<double>& value, const std::string& units);
+  // Any other expression (Phi.transpose() * G * Phi, M.diagonal(), K + Kw,
+  // VectorXi::LinSpaced(...)) is evaluated and written as the matching type
+  // above: a compile-time column vector as a vector, anything else as a matrix.
+  template <class Derived>
+  void write(const std::string& name, const Eigen::MatrixBase<Derived>& value, const std::string& units);
+  template <class Derived>
+  void write(const std::string& name, const Eigen::SparseMatrixBase<Derived>& value,
+             const std::string& units) {
+    write(name, Eigen::SparseMatrix<double>(value), units);
+  }
+  void write_scalar(const std::string& name, double value, const std::string& units);
+  // Large datasets (full mode shapes): chunked and deflate-compressed.
+  void write_compressed(const std::string& name, const Eigen::MatrixXd& value, const std::string& units);
+  // String / numeric attributes on the root ("") or on a dataset or group
+  // already written; a second call with the same key replaces the value.
+  void set_attribute(const std::string& object, const std::string& key, const std::string& value);
+  void set_attribute(const std::string& object, const std::string& key, double value);
+  void set_attribute(const std::string& object, const std::string& key, long long value);
+
+  // Closes the file, fsyncs it and renames it into place (with
+  // Overwrite::refuse an InputError if the destination appeared meanwhile).
+  // Without this call nothing appears. Call once; no writes after it.
+  void commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class ArtifactReader {
+ public:
+  // Fails with InputError naming the file when it is missing, not HDF5, of
+  // another schema, or of a schema_version newer than `max_version` (or older
+  // than min_version).
+  ArtifactReader(std::filesystem::path path, const std::string& expected_schema, int min_version,
+                 int max_version);
+  ~ArtifactReader();
+  ArtifactReader(const ArtifactReader&) = delete;
+  ArtifactReader& operator=(const ArtifactReader&) = delete;
+
+  const ArtifactHeader& header() const;
+  const std::filesystem::path& path() const;
+  bool has(const std::string& name) const;
+
+  // Each read names file and dataset in its error: missing dataset, wrong
+  // rank or type, or (when given, -1 = any) a shape mismatch. Real reads
+  // accept integer datasets (converted); complex and real never mix.
+  Eigen::MatrixXd read_matrix(const std::string& name, Eigen::Index rows = -1, Eigen::Index cols = -1) const;
+  Eigen::MatrixXcd read_complex_matrix(const std::string& name, Eigen::Index rows = -1,
+                                       Eigen::Index cols = -1) const;
+  Eigen::VectorXd read_vector(const std::string& name, Eigen::Index size = -1) const;
+  Eigen::VectorXi read_index_vector(const std::string& name, Eigen::Index size = -1) const;
+  Eigen::SparseMatrix<double> read_sparse(const std::string& name, Eigen::Index rows = -1,
+                                          Eigen::Index cols = -1) const;
+  double read_scalar(const std::string& name) const;
+  // Reads columns [first, first+count) of a dense matrix without loading the
+  // rest (truncation of a stored mode set to fewer modes).
+  Eigen::MatrixXd read_columns(const std::string& name, Eigen::Index first, Eigen::Index count) const;
+  // The `units` attribute of a dataset or group (InputError if absent).
+  std::string units(const std::string& name) const;
+  // Attributes of the root ("") or of a dataset or group: std::nullopt when
+  // absent, InputError when the object is missing or the kind differs.
+  std::optional<std::string> string_attribute(const std::string& object, const std::string& key) const;
+  std::optional<double> numeric_attribute(const std::string& object, const std::string& key) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+template <class Derived>
+void ArtifactWriter::write(const std::string& name, const Eigen::MatrixBase<Derived>& value,
+                           const std::string& units) {
+  using Scalar = typename Derived::Scalar;
+  constexpr bool is_vector = Derived::ColsAtCompileTime == 1;
+  if constexpr (std::is_same_v<Scalar, std::complex<double>>) {
+    write(name, Eigen::MatrixXcd(value), units);
+  } else if constexpr (std::is_integral_v<Scalar>) {
+    static_assert(is_vector && std::is_same_v<Scalar, int>, "integer data are written as Eigen::VectorXi");
+    write(name, Eigen::VectorXi(value), units);
+  } else if constexpr (is_vector) {
+    write(name, Eigen::VectorXd(value), units);
+  } else {
+    write(name, Eigen::MatrixXd(value), units);
+  }
+}
+
+}  // namespace railmodal::io

@@ -1,0 +1,19 @@
+# railmodal_modal: FE assembly, moving-frame operators, bedding, cyclic closure, eigensolvers,
+# reduced models, static correction.
+add_library(railmodal_modal
+  beam_element.cpp
+  eigensolver.cpp
+  fe_model.cpp
+  moving_load_closed_form.cpp
+  reduced_model.cpp
+  static_correction.cpp
+)
+target_include_directories(railmodal_modal PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(railmodal_modal PUBLIC railmodal_common railmodal_mesher
+  PRIVATE railmodal::suitesparse)
+
+# Stage tools: mesh -> FE matrices -> base modes / reduced model -> static correction; closed-form reference.
+foreach(tool railmodal-assemble railmodal-eigs railmodal-static railmodal-beam-analytic)
+  add_executable(${tool} tools/${tool}.cpp)
+  target_link_libraries(${tool} PRIVATE railmodal_modal)
+endforeach()

@@ -1,0 +1,59 @@
+// Base modes (K + Kw) φ = ω² M φ (docs/formulation.md §2, eq. 2.6) behind a
+// small interface, so that a shift-invert Lanczos backend (ARPACK, spectrum
+// slicing) for large 3D meshes can replace the dense solver without touching
+// the callers.
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <optional>
+
+namespace railmodal::modal {
+
+// Which modes to compute: the lowest `count`, or all up to `max_frequency_hz`
+// (exactly one of the two).
+struct ModeSelection {
+  std::optional<Eigen::Index> count;
+  std::optional<double> max_frequency_hz;
+};
+
+// M-normalised (ΦᵀMΦ = I), ascending ω.
+struct EigenPairs {
+  Eigen::VectorXd omega;   // rad/s
+  Eigen::MatrixXd shapes;  // n_dofs x m
+};
+
+class SymmetricEigensolver {
+ public:
+  virtual ~SymmetricEigensolver() = default;
+  // Lowest modes of K φ = ω² M φ, K symmetric positive semi-definite, M symmetric positive definite.
+  virtual EigenPairs lowest_modes(const Eigen::SparseMatrix<double>& stiffness,
+                                  const Eigen::SparseMatrix<double>& mass,
+                                  const ModeSelection& selection) const = 0;
+};
+
+// Dense LAPACK-style solve of the whole pencil: right for up to a few thousand DOFs.
+class DenseEigensolver final : public SymmetricEigensolver {
+ public:
+  static constexpr Eigen::Index kMaxDofs = 4000;  // ~ 4 dense n x n copies: 0.5 GB
+  EigenPairs lowest_modes(const Eigen::SparseMatrix<double>& stiffness,
+                          const Eigen::SparseMatrix<double>& mass,
+                          const ModeSelection& selection) const override;
+};
+
+// Accuracy of computed modes, measured independently of the solver (eq. 2.7):
+// backward error η_r = ‖K φ − ω² M φ‖ / ((‖K‖ + ω² ‖M‖) ‖φ‖) (1-norms of the
+// matrices, 2-norms of the vectors) and max |ΦᵀMΦ − I|.
+struct ModeQuality {
+  Eigen::VectorXd relative_residual;
+  double max_relative_residual = 0.0;
+  double orthonormality_error = 0.0;
+};
+ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
+                         const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes);
+
+// NumericalError naming the worst mode when the backward error or the
+// orthonormality error exceeds 1e-8 (a sound solve gives ~n ε).
+void require_accurate(const ModeQuality& quality);
+
+}  // namespace railmodal::modal

@@ -1,0 +1,141 @@
+#include "modal/fe_model.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/artifact.hpp"
+#include "common/error.hpp"
+
+namespace railmodal::modal {
+
+namespace {
+
+constexpr const char* kBeamModel = "beam1d_moving_frame";
+
+using ElementMatrix = Matrix4d BeamElementMatrices::*;
+
+std::array<int, 4> element_dofs(const mesher::BeamMesh& mesh, Eigen::Index e) {
+  const int a = mesh.elements(e, 0), b = mesh.elements(e, 1);
+  return {2 * a, 2 * a + 1, 2 * b, 2 * b + 1};
+}
+
+// Σ_e L_eᵀ m_e L_e (eq. 2.5). The cyclic closure needs nothing special: the
+// closing element's second node is node 0.
+SparseMatrix assemble(const mesher::BeamMesh& mesh, const std::vector<BeamElementMatrices>& elements,
+                      ElementMatrix which) {
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(16 * elements.size());
+  for (Eigen::Index e = 0; e < mesh.element_count(); ++e) {
+    const auto dofs = element_dofs(mesh, e);
+    const Matrix4d& m = elements[static_cast<std::size_t>(e)].*which;
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) triplets.emplace_back(dofs[i], dofs[j], m(i, j));
+    }
+  }
+  const Eigen::Index n = 2 * mesh.node_count();
+  SparseMatrix global(n, n);
+  global.setFromTriplets(triplets.begin(), triplets.end());  // sums the shared-node entries
+  return global;
+}
+
+Eigen::VectorXi vertical_dofs(const Eigen::VectorXi& nodes) {
+  return 2 * nodes;
+}
+
+void check_dofs(const io::ArtifactReader& reader, const std::string& dataset, const Eigen::VectorXi& dofs,
+                Eigen::Index dof_count) {
+  for (Eigen::Index i = 0; i < dofs.size(); ++i) {
+    if (dofs(i) < 0 || dofs(i) >= dof_count) {
+      throw InputError("file '" + reader.path().string() + "', dataset '" + dataset + "': DOF " +
+                       std::to_string(dofs(i)) + " out of range [0, " + std::to_string(dof_count) + ")");
+    }
+  }
+}
+
+}  // namespace
+
+FeModel assemble_beam(const mesher::BeamMesh& mesh, const BeamProperties& properties) {
+  std::vector<BeamElementMatrices> elements;
+  elements.reserve(static_cast<std::size_t>(mesh.element_count()));
+  for (Eigen::Index e = 0; e < mesh.element_count(); ++e) {
+    elements.push_back(beam_element_matrices(mesh.element_length(e), properties));
+  }
+  FeModel fe;
+  fe.M = assemble(mesh, elements, &BeamElementMatrices::M);
+  fe.K = assemble(mesh, elements, &BeamElementMatrices::K);
+  fe.G = assemble(mesh, elements, &BeamElementMatrices::G);
+  fe.A = assemble(mesh, elements, &BeamElementMatrices::A);
+  fe.Kw = assemble(mesh, elements, &BeamElementMatrices::Kw);
+  fe.Cw = assemble(mesh, elements, &BeamElementMatrices::Cw);
+  fe.Kcw = assemble(mesh, elements, &BeamElementMatrices::Kcw);
+  fe.contact_dofs = vertical_dofs(Eigen::VectorXi::Constant(1, mesh.contact_node));
+  fe.output_dofs = vertical_dofs(mesh.output_nodes);
+  return fe;
+}
+
+SparseMatrix equivalent_stiffness(const FeModel& fe, double speed) {
+  return fe.K + fe.Kw - (speed * speed) * fe.A + speed * fe.Kcw;
+}
+
+SparseMatrix equivalent_damping(const FeModel& fe, double speed) {
+  return fe.Cw - (2.0 * speed) * fe.G;
+}
+
+Eigen::MatrixXd unit_columns(Eigen::Index dof_count, const Eigen::VectorXi& dofs) {
+  Eigen::MatrixXd columns = Eigen::MatrixXd::Zero(dof_count, dofs.size());
+  for (Eigen::Index j = 0; j < dofs.size(); ++j) columns(dofs(j), j) = 1.0;
+  return columns;
+}
+
+void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer) {
+  writer.write("matrices/M", fe.M, "kg");
+  writer.write("matrices/K", fe.K, "N/m");
+  writer.write("matrices/G", fe.G, "kg/m");
+  writer.write("matrices/A", fe.A, "kg/m^2");
+  writer.write("matrices/Kw", fe.Kw, "N/m");
+  writer.write("matrices/Cw", fe.Cw, "N s/m");
+  writer.write("matrices/Kcw", fe.Kcw, "N s/m^2");
+  writer.write("dofs/contact", fe.contact_dofs, "index");
+  writer.write("dofs/output", fe.output_dofs, "index");
+  writer.set_attribute("", "model", kBeamModel);
+  writer.set_attribute("", "n_dofs", static_cast<long long>(fe.dof_count()));
+}
+
+FeModel read_fe_model(const std::filesystem::path& path) {
+  const io::ArtifactReader reader(path, kFeSchema, kFeSchemaVersion, kFeSchemaVersion);
+  FeModel fe;
+  fe.M = reader.read_sparse("matrices/M");
+  const Eigen::Index n = fe.M.rows();
+  if (fe.M.cols() != n || n == 0) {
+    throw InputError("file '" + path.string() +
+                     "', dataset 'matrices/M': must be square and non-empty, got " +
+                     std::to_string(fe.M.rows()) + " x " + std::to_string(fe.M.cols()));
+  }
+  fe.K = reader.read_sparse("matrices/K", n, n);
+  fe.G = reader.read_sparse("matrices/G", n, n);
+  fe.A = reader.read_sparse("matrices/A", n, n);
+  fe.Kw = reader.read_sparse("matrices/Kw", n, n);
+  fe.Cw = reader.read_sparse("matrices/Cw", n, n);
+  fe.Kcw = reader.read_sparse("matrices/Kcw", n, n);
+  fe.contact_dofs = reader.read_index_vector("dofs/contact");
+  fe.output_dofs = reader.read_index_vector("dofs/output");
+  if (fe.contact_dofs.size() == 0)
+    throw InputError("file '" + path.string() + "', dataset 'dofs/contact': no loaded DOF");
+  check_dofs(reader, "dofs/contact", fe.contact_dofs, n);
+  check_dofs(reader, "dofs/output", fe.output_dofs, n);
+  return fe;
+}
+
+BeamProperties read_beam_properties(const std::filesystem::path& fe_path) {
+  const io::ArtifactReader reader(fe_path, kFeSchema, kFeSchemaVersion, kFeSchemaVersion);
+  const auto model = reader.string_attribute("", "model");
+  if (model != kBeamModel) {
+    throw InputError("file '" + fe_path.string() + "': root attribute 'model' is '" +
+                     model.value_or("(missing)") + "', not the 1D beam model '" + kBeamModel + "'");
+  }
+  return beam_properties_from_json(reader.header().parameters,
+                                   "file '" + fe_path.string() + "', attribute 'parameters'");
+}
+
+}  // namespace railmodal::modal

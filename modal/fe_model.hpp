@@ -1,0 +1,56 @@
+// Moving-frame FE model of a rail (docs/formulation.md §2, eq. R) and its
+// artifact railmodal.fe (docs/artifacts.md):
+//
+//     M q̈ + (Cw − 2V G) q̇ + (K + Kw − V² A + V Kcw) q = F
+//
+// The matrices do not depend on the speed V; equivalent_stiffness/damping
+// combine them for one V.
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <filesystem>
+
+#include "mesher/beam_mesh.hpp"
+#include "modal/beam_element.hpp"
+
+namespace railmodal::io {
+class ArtifactWriter;
+}
+
+namespace railmodal::modal {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;  // CSC
+
+inline constexpr const char* kFeSchema = "railmodal.fe";
+inline constexpr int kFeSchemaVersion = 1;
+
+struct FeModel {
+  SparseMatrix M, K, G, A, Kw, Cw, Kcw;  // eqs. 2.1–2.4, n_dofs square
+  Eigen::VectorXi contact_dofs;          // loaded DOFs
+  Eigen::VectorXi output_dofs;
+
+  Eigen::Index dof_count() const { return M.rows(); }
+};
+
+// Cyclic (or open) assembly of the Hermite beam elements over the mesh (eq. 2.5);
+// contact DOF = w of the contact node, output DOFs = w of the output nodes.
+FeModel assemble_beam(const mesher::BeamMesh& mesh, const BeamProperties& properties);
+
+// K_eq(V) = K + Kw − V² A + V Kcw, the whole stiffness of eq. (R) (non-symmetric for V c ≠ 0).
+SparseMatrix equivalent_stiffness(const FeModel& fe, double speed);
+// C_eq(V) = Cw − 2V G.
+SparseMatrix equivalent_damping(const FeModel& fe, double speed);
+
+// Columns of the identity at `dofs` (n_dofs x dofs.size()): unit loads B, or
+// transposed, the rows that pick those DOFs out of a displacement vector.
+Eigen::MatrixXd unit_columns(Eigen::Index dof_count, const Eigen::VectorXi& dofs);
+
+// Writes every dataset and the `model`, `n_dofs` root attributes of railmodal.fe.
+void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer);
+// Reads and validates railmodal.fe (square matrices of one size, DOF indices in range).
+FeModel read_fe_model(const std::filesystem::path& path);
+// E, I, ρA, k, c of a 1D-beam FE artifact, from its `parameters` attribute.
+BeamProperties read_beam_properties(const std::filesystem::path& fe_path);
+
+}  // namespace railmodal::modal

@@ -1,0 +1,135 @@
+#include "modal/reduced_model.hpp"
+
+#include <string>
+
+#include "common/artifact.hpp"
+#include "common/error.hpp"
+
+namespace railmodal::modal {
+
+namespace {
+
+Eigen::MatrixXd rows_at(const Eigen::MatrixXd& shapes, const Eigen::VectorXi& dofs) {
+  return shapes(dofs, Eigen::all);
+}
+
+// Leading `m` columns of a stored (rows x stored) matrix, checking its row count.
+Eigen::MatrixXd leading_columns(const io::ArtifactReader& reader, const std::string& name, Eigen::Index rows,
+                                Eigen::Index m) {
+  Eigen::MatrixXd columns = reader.read_columns(name, 0, m);
+  if (columns.rows() != rows) {
+    throw InputError("file '" + reader.path().string() + "', dataset '" + name + "': expected " +
+                     std::to_string(rows) + " rows, found " + std::to_string(columns.rows()));
+  }
+  return columns;
+}
+
+Eigen::MatrixXd leading_block(const io::ArtifactReader& reader, const std::string& name, Eigen::Index stored,
+                              Eigen::Index m) {
+  return leading_columns(reader, name, stored, m).topRows(m);
+}
+
+}  // namespace
+
+ReducedModel ReducedModel::leading(Eigen::Index m) const {
+  if (m < 1 || m > mode_count()) {
+    throw InputError("reduced model: " + std::to_string(m) + " modes requested, " +
+                     std::to_string(mode_count()) + " available");
+  }
+  return {omega.head(m),
+          zeta.head(m),
+          G.topLeftCorner(m, m),
+          A.topLeftCorner(m, m),
+          Cw.topLeftCorner(m, m),
+          Kcw.topLeftCorner(m, m),
+          contact_rows.leftCols(m),
+          output_rows.leftCols(m),
+          contact_dofs,
+          output_dofs};
+}
+
+ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta) {
+  const Eigen::MatrixXd& phi = modes.shapes;
+  const auto projected = [&](const SparseMatrix& a) -> Eigen::MatrixXd {
+    return phi.transpose() * (a * phi);
+  };
+  return {modes.omega,
+          zeta,
+          projected(fe.G),
+          projected(fe.A),
+          projected(fe.Cw),
+          projected(fe.Kcw),
+          rows_at(phi, fe.contact_dofs),
+          rows_at(phi, fe.output_dofs),
+          fe.contact_dofs,
+          fe.output_dofs};
+}
+
+Eigen::MatrixXd modal_stiffness(const ReducedModel& model, double speed) {
+  Eigen::MatrixXd k = -(speed * speed) * model.A + speed * model.Kcw;
+  k.diagonal() += model.omega.cwiseAbs2();
+  return k;
+}
+
+Eigen::MatrixXd modal_damping(const ReducedModel& model, double speed) {
+  Eigen::MatrixXd c = model.Cw - (2.0 * speed) * model.G;
+  c.diagonal() += 2.0 * model.zeta.cwiseProduct(model.omega);
+  return c;
+}
+
+void write_modes(const EigenPairs& modes, const ModeQuality& quality, const ReducedModel& model,
+                 io::ArtifactWriter& writer) {
+  writer.write("omega", modes.omega, "rad/s");
+  writer.write_compressed("shapes", modes.shapes, "1/sqrt(kg) (m or rad)");
+  writer.write("relative_residual", quality.relative_residual, "1");
+  writer.write("reduced/G", model.G, "1/m");
+  writer.write("reduced/A", model.A, "1/m^2");
+  writer.write("reduced/Cw", model.Cw, "1/s");
+  writer.write("reduced/Kcw", model.Kcw, "1/(m s)");
+  writer.write("reduced/zeta", model.zeta, "1");
+  writer.write("reduced/contact_rows", model.contact_rows, "1/sqrt(kg)");
+  writer.write("reduced/output_rows", model.output_rows, "1/sqrt(kg)");
+  writer.write("dofs/contact", model.contact_dofs, "index");
+  writer.write("dofs/output", model.output_dofs, "index");
+  writer.set_attribute("", "max_relative_residual", quality.max_relative_residual);
+  writer.set_attribute("", "max_orthonormality_error", quality.orthonormality_error);
+}
+
+Eigen::Index stored_mode_count(const std::filesystem::path& path) {
+  const io::ArtifactReader reader(path, kModesSchema, kModesSchemaVersion, kModesSchemaVersion);
+  return reader.read_vector("omega").size();
+}
+
+void require_modes_of(const std::filesystem::path& modes_path, const std::filesystem::path& fe_path) {
+  const io::ArtifactReader reader(modes_path, kModesSchema, kModesSchemaVersion, kModesSchemaVersion);
+  const std::string fe_sha256 = io::sha256_of_file(fe_path);
+  for (const io::InputRecord& input : reader.header().inputs) {
+    if (input.sha256 == fe_sha256) return;
+  }
+  throw InputError("file '" + modes_path.string() + "': modes not computed from the FE artifact '" +
+                   fe_path.string() + "' (no input with its SHA-256)");
+}
+
+ReducedModel read_reduced_model(const std::filesystem::path& path, Eigen::Index modes) {
+  const io::ArtifactReader reader(path, kModesSchema, kModesSchemaVersion, kModesSchemaVersion);
+  const Eigen::VectorXd omega = reader.read_vector("omega");
+  const Eigen::Index stored = omega.size();
+  if (modes < 1 || modes > stored) {
+    throw InputError("file '" + path.string() + "', dataset 'omega': " + std::to_string(modes) +
+                     " modes requested, the file holds " + std::to_string(stored));
+  }
+  ReducedModel model;
+  model.omega = omega.head(modes);
+  model.zeta = reader.read_vector("reduced/zeta", stored).head(modes);
+  model.G = leading_block(reader, "reduced/G", stored, modes);
+  model.A = leading_block(reader, "reduced/A", stored, modes);
+  model.Cw = leading_block(reader, "reduced/Cw", stored, modes);
+  model.Kcw = leading_block(reader, "reduced/Kcw", stored, modes);
+  model.contact_dofs = reader.read_index_vector("dofs/contact");
+  model.output_dofs = reader.read_index_vector("dofs/output");
+  model.contact_rows = leading_columns(reader, "reduced/contact_rows", model.contact_dofs.size(), modes);
+  model.output_rows = leading_columns(reader, "reduced/output_rows", model.output_dofs.size(), modes);
+  return model;
+}
+
+}  // namespace railmodal::modal

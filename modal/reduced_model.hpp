@@ -1,0 +1,63 @@
+// Modal reduction of the moving-frame rail (docs/formulation.md §2, eqs. 2.6–2.8)
+// and its artifact railmodal.modes (docs/artifacts.md). With q = Φ η and
+// M-normalised base modes Φ:
+//
+//     η̈ + C̃(V) η̇ + K̃(V) η = Φ_cᵀ F_c
+//     K̃(V) = diag(ω²) − V² Ã + V K̃cw,    C̃(V) = diag(2ζω) + C̃w − 2V G̃
+//
+// Every projected matrix is stored for all computed modes; the first m modes'
+// model is the leading m x m block, so truncation needs no new solve.
+#pragma once
+
+#include <Eigen/Dense>
+#include <filesystem>
+
+#include "modal/eigensolver.hpp"
+#include "modal/fe_model.hpp"
+
+namespace railmodal::io {
+class ArtifactWriter;
+}
+
+namespace railmodal::modal {
+
+inline constexpr const char* kModesSchema = "railmodal.modes";
+inline constexpr int kModesSchemaVersion = 1;
+
+struct ReducedModel {
+  Eigen::VectorXd omega;          // ω_r (rad/s), ascending
+  Eigen::VectorXd zeta;           // modal damping ratios ζ_r
+  Eigen::MatrixXd G, A, Cw, Kcw;  // ΦᵀGΦ, ΦᵀAΦ, ΦᵀCwΦ, ΦᵀKcwΦ (m x m)
+  Eigen::MatrixXd contact_rows;   // Φ at the loaded DOFs (n_c x m)
+  Eigen::MatrixXd output_rows;    // Φ at the output DOFs (n_o x m)
+  Eigen::VectorXi contact_dofs, output_dofs;
+
+  Eigen::Index mode_count() const { return omega.size(); }
+  // The model of the first m modes (leading blocks). InputError unless 1 ≤ m ≤ mode_count().
+  ReducedModel leading(Eigen::Index m) const;
+};
+
+// Projection of the FE matrices on the modes (eq. 2.7); `zeta` one per mode.
+ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta);
+
+// K̃(V) = diag(ω²) − V² Ã + V K̃cw  (eq. 2.8)
+Eigen::MatrixXd modal_stiffness(const ReducedModel& model, double speed);
+// C̃(V) = diag(2ζω) + C̃w − 2V G̃  (eq. 2.8)
+Eigen::MatrixXd modal_damping(const ReducedModel& model, double speed);
+
+// Writes railmodal.modes: the modes, their quality and the reduced model.
+void write_modes(const EigenPairs& modes, const ModeQuality& quality, const ReducedModel& model,
+                 io::ArtifactWriter& writer);
+
+// Reads the reduced model of the first `modes` modes of a railmodal.modes
+// artifact (never the full mode shapes). InputError naming the file when it
+// holds fewer modes or is inconsistent.
+ReducedModel read_reduced_model(const std::filesystem::path& path, Eigen::Index modes);
+// The number of modes a railmodal.modes artifact holds.
+Eigen::Index stored_mode_count(const std::filesystem::path& path);
+// InputError unless the modes artifact was computed from this FE artifact
+// (its `inputs` record the FE file's SHA-256): modes of another model would
+// silently give a wrong reduced model and correction.
+void require_modes_of(const std::filesystem::path& modes_path, const std::filesystem::path& fe_path);
+
+}  // namespace railmodal::modal

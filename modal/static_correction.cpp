@@ -1,0 +1,110 @@
+#include "modal/static_correction.hpp"
+
+#include <Eigen/UmfPackSupport>
+#include <string>
+
+#include "common/artifact.hpp"
+#include "common/error.hpp"
+#include "common/log.hpp"
+
+namespace railmodal::modal {
+
+namespace {
+
+// A residual this large means UMFPACK met a (nearly) singular K_eq, e.g. at or
+// beyond the critical speed of an undamped beam; a sound solve gives ~1e-15.
+constexpr double kMaxStaticResidual = 1e-8;
+
+double required_attribute(const io::ArtifactReader& reader, const std::string& key) {
+  const auto value = reader.numeric_attribute("", key);
+  if (!value) throw InputError("file '" + reader.path().string() + "': missing root attribute '" + key + "'");
+  return *value;
+}
+
+}  // namespace
+
+StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen::MatrixXd& loads) {
+  SparseMatrix k_eq = equivalent_stiffness(fe, speed);
+  k_eq.makeCompressed();
+  Eigen::UmfPackLU<SparseMatrix> lu(k_eq);
+  if (lu.info() != Eigen::Success) {
+    throw NumericalError(log::cat("static solve: UMFPACK could not factorise K_eq at V = ", speed,
+                                  " m/s (singular stiffness)"));
+  }
+  StaticSolution solution;
+  solution.displacements = lu.solve(loads);
+  solution.relative_residual = (k_eq * solution.displacements - loads).norm() / loads.norm();
+  if (!(solution.relative_residual <= kMaxStaticResidual)) {
+    throw NumericalError(log::cat("static solve: relative residual ", solution.relative_residual,
+                                  " at V = ", speed, " m/s (K_eq nearly singular)"));
+  }
+  return solution;
+}
+
+StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed) {
+  if (fe.contact_dofs != model.contact_dofs || fe.output_dofs != model.output_dofs) {
+    throw InputError(
+        "static correction: the FE model and the modes disagree on the contact/output DOFs "
+        "(modes computed from another FE artifact?)");
+  }
+  StaticCorrection correction;
+  correction.speed = speed;
+  correction.modes = model.mode_count();
+
+  // Physical static flexibility, eq. 5.1 first term: K_eq⁻¹ B at the contact and output rows.
+  const Eigen::MatrixXd loads = unit_columns(fe.dof_count(), fe.contact_dofs);
+  const StaticSolution solution = static_displacements(fe, speed, loads);
+  const Eigen::MatrixXd& full = solution.displacements;
+  correction.static_solve_residual = solution.relative_residual;
+  correction.full_contact = full(fe.contact_dofs, Eigen::all);
+  const Eigen::MatrixXd full_output = full(fe.output_dofs, Eigen::all);
+
+  // Modal static flexibility, eq. 5.1 second term: Φ K̃⁻¹ Φ_cᵀ (Φᵀ B = Φ_cᵀ).
+  const Eigen::PartialPivLU<Eigen::MatrixXd> modal_lu(modal_stiffness(model, speed));
+  // K̃ ≈ diag(ω²) below the critical speed, condition ~ (ω_m/ω_1)²; a reciprocal
+  // condition under 1e-14 means the modal stiffness is singular to working precision.
+  if (modal_lu.rcond() < 1e-14) {
+    throw NumericalError(log::cat("static correction: the modal stiffness is singular at V = ", speed,
+                                  " m/s (reciprocal condition ", modal_lu.rcond(), ")"));
+  }
+  const Eigen::MatrixXd modal_coordinates = modal_lu.solve(model.contact_rows.transpose());
+  correction.modal_contact = model.contact_rows * modal_coordinates;
+
+  correction.contact = correction.full_contact - correction.modal_contact;
+  correction.output = full_output - model.output_rows * modal_coordinates;
+  correction.identity_error =
+      (correction.modal_contact + correction.contact - correction.full_contact).norm() /
+      correction.full_contact.norm();
+  return correction;
+}
+
+void write_static_correction(const StaticCorrection& correction, io::ArtifactWriter& writer) {
+  writer.write("residual_flexibility/contact", correction.contact, "m/N");
+  writer.write("residual_flexibility/output", correction.output, "m/N");
+  writer.write("full_static/contact", correction.full_contact, "m/N");
+  writer.write("modal_static/contact", correction.modal_contact, "m/N");
+  writer.set_attribute("", "speed", correction.speed);
+  writer.set_attribute("", "modes", static_cast<long long>(correction.modes));
+  writer.set_attribute("", "identity_relative_error", correction.identity_error);
+  writer.set_attribute("", "static_solve_residual", correction.static_solve_residual);
+}
+
+StaticCorrection read_static_correction(const std::filesystem::path& path) {
+  const io::ArtifactReader reader(path, kStaticSchema, kStaticSchemaVersion, kStaticSchemaVersion);
+  StaticCorrection correction;
+  correction.speed = required_attribute(reader, "speed");
+  correction.modes = static_cast<Eigen::Index>(required_attribute(reader, "modes"));
+  correction.identity_error = required_attribute(reader, "identity_relative_error");
+  correction.static_solve_residual = required_attribute(reader, "static_solve_residual");
+  correction.contact = reader.read_matrix("residual_flexibility/contact");
+  const Eigen::Index n_c = correction.contact.rows();
+  if (correction.contact.cols() != n_c) {
+    throw InputError("file '" + path.string() + "', dataset 'residual_flexibility/contact': must be square");
+  }
+  correction.output = reader.read_matrix("residual_flexibility/output", -1, n_c);
+  correction.full_contact = reader.read_matrix("full_static/contact", n_c, n_c);
+  correction.modal_contact = reader.read_matrix("modal_static/contact", n_c, n_c);
+  return correction;
+}
+
+}  // namespace railmodal::modal

@@ -1,0 +1,54 @@
+// Static modal correction (residual flexibility), docs/formulation.md §5, and
+// its artifact railmodal.static (docs/artifacts.md):
+//
+//     R = K_eq⁻¹ B − Φ K̃⁻¹ Φᵀ B        (eq. 5.1)
+//
+// at one speed V, K_eq = K + Kw − V² A + V Kcw (non-symmetric) and K̃ = K̃(V)
+// of the first m modes. Only the rows of R at the loaded and output DOFs are
+// formed, so only those rows of Φ are needed.
+#pragma once
+
+#include <Eigen/Dense>
+#include <filesystem>
+
+#include "modal/fe_model.hpp"
+#include "modal/reduced_model.hpp"
+
+namespace railmodal::io {
+class ArtifactWriter;
+}
+
+namespace railmodal::modal {
+
+inline constexpr const char* kStaticSchema = "railmodal.static";
+inline constexpr int kStaticSchemaVersion = 1;
+
+struct StaticCorrection {
+  double speed = 0.0;             // V (m/s)
+  Eigen::Index modes = 0;         // m
+  Eigen::MatrixXd contact;        // R_cc (n_c x n_c, m/N)
+  Eigen::MatrixXd output;         // R_oc (n_o x n_c, m/N)
+  Eigen::MatrixXd full_contact;   // (K_eq⁻¹ B)_c: the physical static flexibility at the loaded DOFs
+  Eigen::MatrixXd modal_contact;  // Φ_c K̃⁻¹ Φ_cᵀ: what the m modes alone give
+  // ‖Φ_c K̃⁻¹ Φ_cᵀ + R_cc − (K_eq⁻¹B)_c‖ / ‖(K_eq⁻¹B)_c‖ (eq. 5.2, Frobenius).
+  double identity_error = 0.0;
+  // ‖K_eq X − B‖ / ‖B‖ of the sparse static solve (Frobenius).
+  double static_solve_residual = 0.0;
+};
+
+struct StaticSolution {
+  Eigen::MatrixXd displacements;   // X = K_eq(V)⁻¹ loads (n_dofs x loads.cols())
+  double relative_residual = 0.0;  // ‖K_eq X − loads‖ / ‖loads‖ (Frobenius)
+};
+// Sparse LU (UMFPACK) factorised once for all load columns; NumericalError if
+// K_eq is singular or the residual shows it nearly is.
+StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen::MatrixXd& loads);
+
+// R of eq. 5.1 for the modes of `model` (already truncated to m). The loaded
+// DOFs are model.contact_dofs, which must be the FE model's.
+StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed);
+
+void write_static_correction(const StaticCorrection& correction, io::ArtifactWriter& writer);
+StaticCorrection read_static_correction(const std::filesystem::path& path);
+
+}  // namespace railmodal::modal

@@ -1,0 +1,78 @@
+//                 railmodal-eigs: base modes and reduced model of the rail
+//
+// Sample runs:
+//   railmodal-eigs --fe beam.fe.h5 --modes 200 -o beam.modes.h5
+//   railmodal-eigs --fe beam.fe.h5 --max-frequency 5000 -o beam.modes.h5
+//   railmodal-eigs --fe beam.fe.h5 --modes 50 --modal-damping 0.01 -o beam.modes.h5
+//
+// Description: the base modes (K + Kw) φ = ω² M φ of a moving-frame FE model
+// (docs/formulation.md §2, eq. 2.6), M-normalised and ascending, each checked
+// by its backward error and the set by its M-orthonormality, and their
+// projection: ΦᵀGΦ, ΦᵀAΦ, ΦᵀCwΦ, ΦᵀKcwΦ, the mode rows at the contact and
+// output DOFs, modal damping ζ (eq. 2.7). The reduced model of the first m
+// modes is the leading block of what is stored (eq. 2.8). Writes
+// railmodal.modes (docs/artifacts.md).
+#include <numbers>
+#include <string>
+
+#include "common/error.hpp"
+#include "common/log.hpp"
+#include "common/stage_tool.hpp"
+#include "modal/eigensolver.hpp"
+#include "modal/fe_model.hpp"
+#include "modal/reduced_model.hpp"
+
+int main(int argc, char** argv) {
+  railmodal::StageTool tool("eigs", "Base modes and reduced model of a moving-frame FE model.");
+
+  // 1. Options: the FE model, which modes (a count or a frequency limit),
+  //    the modal damping ratio of every mode, the output file.
+  std::string fe_path, out_path = "beam.modes.h5";
+  Eigen::Index modes = 0;
+  double max_frequency = 0.0, modal_damping = 0.0;
+  tool.app().add_option("--fe", fe_path, "FE artifact (railmodal.fe)")->required();
+  auto* modes_option = tool.app().add_option("-m,--modes", modes, "number of lowest modes")->default_str("");
+  auto* frequency_option =
+      tool.app()
+          .add_option("--max-frequency", max_frequency, "keep all modes up to this frequency (Hz)")
+          ->default_str("");
+  modes_option->excludes(frequency_option);
+  tool.app().add_option("--modal-damping", modal_damping,
+                        "modal damping ratio zeta of every mode (the bed damps too)");
+  tool.app().add_option("-o,--out", out_path, "modes artifact to write (railmodal.modes)");
+
+  return tool.run(argc, argv, [&] {
+    railmodal::modal::ModeSelection selection;
+    if (modes_option->count()) selection.count = modes;
+    if (frequency_option->count()) selection.max_frequency_hz = max_frequency;
+    if (!(modal_damping >= 0.0)) throw railmodal::InputError("--modal-damping must be non-negative");
+    railmodal::io::check_destination(out_path, tool.overwrite());
+
+    // 2. Read the FE matrices.
+    const railmodal::modal::FeModel fe = railmodal::modal::read_fe_model(fe_path);
+
+    // 3. Base modes of the symmetric pencil (K + Kw, M) (eq. 2.6).
+    const railmodal::modal::SparseMatrix stiffness = fe.K + fe.Kw;
+    const railmodal::modal::EigenPairs pairs =
+        railmodal::modal::DenseEigensolver{}.lowest_modes(stiffness, fe.M, selection);
+
+    // 4. Check every mode independently of the solver (eq. 2.7).
+    const railmodal::modal::ModeQuality quality = railmodal::modal::mode_quality(stiffness, fe.M, pairs);
+    railmodal::modal::require_accurate(quality);
+
+    // 5. Project the moving-frame and bed matrices on the modes (eq. 2.7).
+    const railmodal::modal::ReducedModel model =
+        railmodal::modal::project(fe, pairs, Eigen::VectorXd::Constant(pairs.omega.size(), modal_damping));
+
+    // 6. Write the artifact.
+    auto out = tool.create_artifact(out_path, railmodal::modal::kModesSchema,
+                                    railmodal::modal::kModesSchemaVersion, {fe_path});
+    railmodal::modal::write_modes(pairs, quality, model, out);
+    out.commit();
+    const double to_hz = 1.0 / (2.0 * std::numbers::pi);
+    railmodal::log::info("wrote ", out_path, ": ", pairs.omega.size(), " modes, ", pairs.omega(0) * to_hz,
+                         " to ", pairs.omega(pairs.omega.size() - 1) * to_hz, " Hz; max backward error ",
+                         quality.max_relative_residual, ", M-orthonormality error ",
+                         quality.orthonormality_error);
+  });
+}

@@ -1,0 +1,64 @@
+//                 railmodal-static: static modal correction at one speed
+//
+// Sample runs:
+//   railmodal-static --fe beam.fe.h5 --modes-file beam.modes.h5 --modes 50 --speed 83.333 -o beam.static.h5
+//
+// Description: the residual flexibility of formulation §5 (docs/formulation.md
+// eq. 5.1) for the first m stored modes at speed V,
+//     R = K_eq⁻¹ B − Φ K̃⁻¹ Φᵀ B,   K_eq = K + Kw − V² A + V Kcw,
+// with B the unit loads at the contact DOFs: the quasi-static response of the
+// discarded modes. K_eq (non-symmetric) is factorised once by UMFPACK. The
+// identity "modal + correction = physical static solution at the loaded DOFs"
+// (eq. 5.2) is checked and its relative error stored. The modes must have been
+// computed from this FE artifact (its SHA-256 among their inputs). Writes
+// railmodal.static (docs/artifacts.md).
+#include <string>
+
+#include "common/log.hpp"
+#include "common/stage_tool.hpp"
+#include "modal/fe_model.hpp"
+#include "modal/reduced_model.hpp"
+#include "modal/static_correction.hpp"
+
+int main(int argc, char** argv) {
+  railmodal::StageTool tool("static", "Static modal correction (residual flexibility) at one speed.");
+
+  // 1. Options: the FE model and its modes, how many modes the time
+  //    integration keeps, the running speed, the output file.
+  std::string fe_path, modes_path, out_path = "beam.static.h5";
+  Eigen::Index modes = 0;
+  double speed = 0.0;
+  tool.app().add_option("--fe", fe_path, "FE artifact (railmodal.fe)")->required();
+  tool.app()
+      .add_option("--modes-file", modes_path, "modes artifact of that FE model (railmodal.modes)")
+      ->required();
+  tool.app()
+      .add_option("-m,--modes", modes, "number of modes kept (leading modes of --modes-file)")
+      ->required();
+  tool.app().add_option("-V,--speed", speed, "vehicle speed V (m/s)")->required();
+  tool.app().add_option("-o,--out", out_path, "static correction artifact to write (railmodal.static)");
+
+  return tool.run(argc, argv, [&] {
+    railmodal::io::check_destination(out_path, tool.overwrite());
+
+    // 2. Read the physical matrices and the reduced model of the first m modes
+    //    (computed from those very matrices).
+    railmodal::modal::require_modes_of(modes_path, fe_path);
+    const railmodal::modal::FeModel fe = railmodal::modal::read_fe_model(fe_path);
+    const railmodal::modal::ReducedModel model = railmodal::modal::read_reduced_model(modes_path, modes);
+
+    // 3. R = K_eq⁻¹B − Φ K̃⁻¹ ΦᵀB at the loaded and output DOFs (eq. 5.1).
+    const railmodal::modal::StaticCorrection correction =
+        railmodal::modal::static_correction(fe, model, speed);
+
+    // 4. Write the artifact.
+    auto out = tool.create_artifact(out_path, railmodal::modal::kStaticSchema,
+                                    railmodal::modal::kStaticSchemaVersion, {fe_path, modes_path});
+    railmodal::modal::write_static_correction(correction, out);
+    out.commit();
+    railmodal::log::info("wrote ", out_path, ": ", modes, " modes at ", speed,
+                         " m/s, R_cc = ", correction.contact(0, 0),
+                         " m/N of K_eq^-1 = ", correction.full_contact(0, 0), " m/N; identity error ",
+                         correction.identity_error);
+  });
+}

@@ -1,0 +1,81 @@
+# End-to-end runs: each stage tool turns artifact files into the next artifact, so make re-runs only
+# what is stale. Usage (docs/usage.md):
+#   make -C pipelines beam1d                 # 1D moving-element rail, the three solutions, figure + summary
+#   make -C pipelines beam1d BUILD_DIR=... OUT=...
+# A stage also re-runs when its arguments change: each stage's arguments are kept in a .args file that
+# is rewritten only when they differ.
+
+ROOT      := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))..)
+BUILD_DIR ?= $(ROOT)/build
+OUT       ?= $(ROOT)/pipelines/runs
+BIN       := $(abspath $(BUILD_DIR))/bin
+PYTHON    ?= /usr/bin/python3
+PIPE      := $(ROOT)/pipelines
+
+.PHONY: all beam1d clean
+all: beam1d
+
+# $(call args_file,path,arguments): path of a file holding `arguments`, rewritten only when they change.
+args_file = $(shell mkdir -p $(dir $1) && (printf '%s\n' '$2' | cmp -s - $1 || printf '%s\n' '$2' > $1))$1
+
+# ---------------------------------------------------------------------------------------------------------
+# beam1d
+include $(PIPE)/cases/beam1d.mk
+B1 := $(abspath $(OUT))/beam1d
+B1_SCENARIO := $(PIPE)/$(SCENARIO)
+B1_SCENARIO_rk-tight := $(PIPE)/$(WINDOW_SCENARIO)
+
+B1_MESH_ARGS   := --length $(BEAM_LENGTH) --elements $(BEAM_ELEMENTS)
+B1_FE_ARGS     := --young $(YOUNG) --second-moment $(SECOND_MOMENT) --mass-per-length $(MASS_PER_LENGTH) \
+                  --bed-stiffness $(BED_STIFFNESS) --bed-damping $(BED_DAMPING)
+B1_EIGS_ARGS   := --modes $(STORED_MODES) --modal-damping $(MODAL_DAMPING)
+B1_STATIC_ARGS := --modes $(REDUCED_MODES) --speed $(SPEED)
+
+$(B1)/beam.mesh.h5: $(BIN)/railmodal-mesh-beam $(call args_file,$(B1)/args/mesh,$(B1_MESH_ARGS))
+	$< $(B1_MESH_ARGS) --overwrite --quiet -o $@
+$(B1)/beam.fe.h5: $(BIN)/railmodal-assemble $(B1)/beam.mesh.h5 $(call args_file,$(B1)/args/fe,$(B1_FE_ARGS))
+	$< --mesh $(B1)/beam.mesh.h5 $(B1_FE_ARGS) --overwrite --quiet -o $@
+$(B1)/beam.modes.h5: $(BIN)/railmodal-eigs $(B1)/beam.fe.h5 $(call args_file,$(B1)/args/eigs,$(B1_EIGS_ARGS))
+	$< --fe $(B1)/beam.fe.h5 $(B1_EIGS_ARGS) --overwrite --quiet -o $@
+$(B1)/beam.static.h5: $(BIN)/railmodal-static $(B1)/beam.fe.h5 $(B1)/beam.modes.h5 \
+                      $(call args_file,$(B1)/args/static,$(B1_STATIC_ARGS))
+	$< --fe $(B1)/beam.fe.h5 --modes-file $(B1)/beam.modes.h5 $(B1_STATIC_ARGS) --overwrite --quiet -o $@
+$(B1)/analytic.h5: $(BIN)/railmodal-beam-analytic $(B1)/beam.fe.h5 \
+                   $(call args_file,$(B1)/args/analytic,--speed $(SPEED) --load $(FORCE))
+	$< --fe $(B1)/beam.fe.h5 --speed $(SPEED) --load $(FORCE) --overwrite --quiet -o $@
+
+# Solutions: physical coordinates, REDUCED_MODES modes, REDUCED_MODES modes + static correction, and all
+# modes; schemes: decoupled FOH/ZOH, Newmark, Dormand-Prince with ode45's defaults and at RelTol 1e-10.
+B1_MODEL_physical  := --fe $(B1)/beam.fe.h5
+B1_MODEL_modal     := --modes-file $(B1)/beam.modes.h5 --modes $(REDUCED_MODES)
+B1_MODEL_corrected := --modes-file $(B1)/beam.modes.h5 --modes $(REDUCED_MODES) --static $(B1)/beam.static.h5
+B1_MODEL_allmodes  := --modes-file $(B1)/beam.modes.h5
+B1_SCHEME_decoupled-foh := --scheme decoupled --hold foh
+B1_SCHEME_decoupled-zoh := --scheme decoupled --hold zoh
+B1_SCHEME_newmark       := --scheme newmark
+B1_SCHEME_ode45         := --scheme dormand-prince
+B1_SCHEME_rk-tight      := --scheme dormand-prince --rel-tol 1e-10 --abs-tol 1e-16
+
+B1_RUNS := $(foreach m,physical modal corrected,$(foreach s,decoupled-foh decoupled-zoh newmark ode45,$m.$s)) \
+           physical.rk-tight allmodes.decoupled-foh
+
+# $(call b1_run,model,scheme): the scheme's own scenario if it has one (B1_SCENARIO_<scheme>).
+b1_scenario = $(or $(B1_SCENARIO_$1),$(B1_SCENARIO))
+define b1_run
+$(B1)/$1.$2.result.h5: $(BIN)/railmodal-solve $(call b1_scenario,$2) $(if $(filter physical,$1),$(B1)/beam.fe.h5,$(B1)/beam.modes.h5) \
+                       $(if $(filter corrected,$1),$(B1)/beam.static.h5) \
+                       $$(call args_file,$(B1)/args/$1.$2,$(B1_MODEL_$1) $(B1_SCHEME_$2))
+	$$< --scenario $(call b1_scenario,$2) $(B1_MODEL_$1) $(B1_SCHEME_$2) --overwrite --quiet -o $$@
+endef
+$(foreach r,$(B1_RUNS),$(eval $(call b1_run,$(basename $r),$(subst .,,$(suffix $r)))))
+
+B1_RESULTS := $(foreach r,$(B1_RUNS),$(B1)/$r.result.h5)
+$(B1)/summary.json: $(PIPE)/plot/beam1d_summary.py $(B1_RESULTS) $(B1)/analytic.h5 $(PIPE)/cases/beam1d.mk
+	$(PYTHON) $< --dir $(B1) --reduced-modes $(REDUCED_MODES) --figure $(B1)/contact_displacement.png -o $@
+	@echo "beam1d: wrote $@ and $(B1)/contact_displacement.png"
+
+# No recipe of its own, so `make -q beam1d` tells whether anything is stale.
+beam1d: $(B1)/summary.json
+
+clean:
+	rm -rf $(abspath $(OUT))

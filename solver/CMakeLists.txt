@@ -1,0 +1,17 @@
+# railmodal_solver: modal time integration (decoupled, Newmark, Runge-Kutta), loads, contact, roughness.
+# Time integration as implemented: docs/integrators.md.
+add_library(railmodal_solver
+  second_order_system.cpp
+  sparse_factorisations.cpp
+  phi_functions.cpp
+  state_space_basis.cpp
+  integration_support.cpp
+  decoupled.cpp
+  newmark.cpp
+  dormand_prince.cpp
+  discrepancy.cpp
+)
+target_include_directories(railmodal_solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(railmodal_solver PUBLIC railmodal_common
+  PRIVATE railmodal::lapacke railmodal::suitesparse OpenMP::OpenMP_CXX)
+add_subdirectory(tools)

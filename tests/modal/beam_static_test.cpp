@@ -1,0 +1,147 @@
+// Steady state of the moving-frame beam (docs/formulation.md §2, eq. R at
+// q̇ = 0) against Frýba's closed form, and the static modal correction
+// (§5, eqs. 5.1, 5.2) of the 1D demonstrator: 42 m, 100 elements, 300 km/h.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "common/error.hpp"
+#include "mesher/beam_mesh.hpp"
+#include "modal/eigensolver.hpp"
+#include "modal/moving_load_closed_form.hpp"
+#include "modal/reduced_model.hpp"
+#include "modal/static_correction.hpp"
+
+namespace railmodal::modal {
+namespace {
+
+constexpr double kLength = 42.0;
+constexpr int kElements = 100;
+constexpr double kSpeed = 300.0 / 3.6;  // DATA.md §1
+constexpr double kForce = -56.1e3;      // downward, at the contact node
+
+struct Demonstrator {
+  mesher::BeamMesh mesh;
+  FeModel fe;
+  EigenPairs modes;      // all of them
+  ReducedModel reduced;  // all of them
+};
+
+const Demonstrator& demonstrator() {
+  static const Demonstrator d = [] {
+    Demonstrator made;
+    made.mesh = mesher::uniform_cyclic_mesh(kLength, kElements);
+    made.fe = assemble_beam(made.mesh, BeamProperties{});
+    ModeSelection all;
+    all.count = made.fe.dof_count();
+    made.modes = DenseEigensolver{}.lowest_modes(made.fe.K + made.fe.Kw, made.fe.M, all);
+    made.reduced = project(made.fe, made.modes, Eigen::VectorXd::Zero(made.fe.dof_count()));
+    return made;
+  }();
+  return d;
+}
+
+Eigen::VectorXd steady_state(const FeModel& fe, double speed) {
+  return kForce *
+         static_displacements(fe, speed, unit_columns(fe.dof_count(), fe.contact_dofs)).displacements;
+}
+
+// Both sides solve EI w'''' + ρAV² w'' − cV w' + k w = F δ: the FE one with
+// Hermite elements of h = 0.42 m (βh = 0.48) on a 42 m cycle (periodic
+// images at e^{−βL} ~ 1e-21), the closed form exactly on an infinite beam.
+TEST(BeamSteadyState, MatchesFrybaClosedFormAt300kmh) {
+  const Demonstrator& d = demonstrator();
+  const Eigen::VectorXd q = steady_state(d.fe, kSpeed);
+  const MovingLoadSteadyState closed_form(BeamProperties{}, kSpeed);
+  const double w_closed = kForce * closed_form.compliance(0.0);
+  const double w_fe = q(d.fe.contact_dofs(0));
+  const double contact_error = std::abs(w_fe - w_closed) / std::abs(w_closed);
+  double profile_error = 0.0, asymmetry_fe = 0.0, asymmetry_closed = 0.0;
+  const int c = d.mesh.contact_node;
+  for (int offset = 1; offset <= 24; ++offset) {  // ±10 m around the load
+    const double xi = d.mesh.x(c + offset);
+    profile_error =
+        std::max({profile_error, std::abs(q(2 * (c + offset)) - kForce * closed_form.compliance(xi)),
+                  std::abs(q(2 * (c - offset)) - kForce * closed_form.compliance(-xi))});
+    asymmetry_fe = std::max(asymmetry_fe, std::abs(q(2 * (c - offset)) - q(2 * (c + offset))));
+    asymmetry_closed = std::max(
+        asymmetry_closed, std::abs(kForce * (closed_form.compliance(-xi) - closed_form.compliance(xi))));
+  }
+  profile_error /= std::abs(w_closed);
+  std::printf(
+      "[measured] steady state at %.2f m/s: w_FE(0) = %.6e m, closed form %.6e m, relative error %.3e\n",
+      kSpeed, w_fe, w_closed, contact_error);
+  std::printf(
+      "[measured] profile |xi| <= 10 m: max error %.3e of w(0); asymmetry FE %.4e m, closed form %.4e m\n",
+      profile_error, asymmetry_fe, asymmetry_closed);
+  EXPECT_LT(contact_error, 0.01);
+  EXPECT_LT(profile_error, 0.01);
+  // The damping-induced asymmetry (a few % of w(0)) has the closed form's sign and size.
+  EXPECT_NEAR(asymmetry_fe, asymmetry_closed, 0.05 * asymmetry_closed);
+  EXPECT_GT(std::abs(q(2 * (c - 1))), std::abs(q(2 * (c + 1))));  // bowl behind the load
+}
+
+TEST(StaticCorrection, VanishesWithAllModesKept) {
+  const Demonstrator& d = demonstrator();
+  const StaticCorrection r = static_correction(d.fe, d.reduced, kSpeed);
+  const double relative = r.contact.norm() / r.full_contact.norm();
+  std::printf("[measured] all %ld modes: |R_cc| / |K_eq^-1|_cc = %.2e\n", static_cast<long>(r.modes),
+              relative);
+  // Φ K̃⁻¹ Φᵀ = K_eq⁻¹ exactly when Φ is square; the residual is the round-off
+  // of diag(ω²) = Φᵀ(K + Kw)Φ (backward error ~1e-14) amplified by cond(K̃) ~ 1e6.
+  EXPECT_LT(relative, 1e-7);
+}
+
+// At V = 0 the pencil is symmetric and R_cc is the spectral tail
+// Σ_{r>m} φ_r(c)² / ω_r² (positive): an independent formula for eq. 5.1.
+TEST(StaticCorrection, IsTheSpectralTailAtRest) {
+  const Demonstrator& d = demonstrator();
+  const Eigen::Index m = 50;
+  const StaticCorrection r = static_correction(d.fe, d.reduced.leading(m), 0.0);
+  const Eigen::RowVectorXd phi_c = d.reduced.contact_rows;
+  double tail = 0.0;
+  for (Eigen::Index j = m; j < phi_c.size(); ++j) tail += phi_c(j) * phi_c(j) / std::pow(d.modes.omega(j), 2);
+  EXPECT_GT(tail, 0.0);
+  EXPECT_NEAR(r.contact(0, 0), tail, 1e-9 * tail);
+}
+
+TEST(StaticCorrection, FiftyModesPlusCorrectionReproducePhysicalStatics) {
+  const Demonstrator& d = demonstrator();
+  const ReducedModel fifty = d.reduced.leading(50);
+  const StaticCorrection r = static_correction(d.fe, fifty, kSpeed);
+  // Physical reference by a dense LU of K_eq, independent of the UMFPACK path.
+  const Eigen::MatrixXd k_eq(equivalent_stiffness(d.fe, kSpeed));
+  const Eigen::VectorXd physical =
+      k_eq.fullPivLu().solve(unit_columns(d.fe.dof_count(), d.fe.contact_dofs).col(0));
+  const double w_physical = physical(d.fe.contact_dofs(0));
+  // The modal part straight from the reduced model's equation (eq. 2.8 at η̈ = η̇ = 0).
+  const Eigen::VectorXd eta =
+      modal_stiffness(fifty, kSpeed).lu().solve(fifty.contact_rows.row(0).transpose());
+  const double w_modal = fifty.contact_rows.row(0).dot(eta);
+  const double corrected_error = std::abs(w_modal + r.contact(0, 0) - w_physical) / std::abs(w_physical);
+  const double modal_offset = (w_modal - w_physical) / w_physical;
+  std::printf("[measured] 50 modes at %.2f m/s: modal alone %.6e m/N, physical %.6e m/N, offset %.3f %%\n",
+              kSpeed, w_modal, w_physical, 100 * modal_offset);
+  std::printf(
+      "[measured] modal + R vs physical: relative error %.2e; stored identity error %.2e, UMFPACK residual "
+      "%.2e\n",
+      corrected_error, r.identity_error, r.static_solve_residual);
+  // Two LU solves of K_eq (cond ~1e8 from the rotations) and one of K̃: ~1e-12.
+  EXPECT_LT(corrected_error, 1e-10);
+  EXPECT_LT(r.identity_error, 1e-12);
+  // 50 modes reach ~2.6 kHz; the missing static flexibility is a visible offset.
+  EXPECT_GT(std::abs(modal_offset), 1e-3);
+  EXPECT_LT(modal_offset, 0.0);  // the modes alone are too stiff
+}
+
+TEST(StaticCorrection, RejectsModesOfAnotherModel) {
+  const Demonstrator& d = demonstrator();
+  ReducedModel other = d.reduced.leading(10);
+  other.contact_dofs(0) += 2;
+  EXPECT_THROW(static_correction(d.fe, other, kSpeed), InputError);
+}
+
+}  // namespace
+}  // namespace railmodal::modal

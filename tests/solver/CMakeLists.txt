@@ -1,0 +1,12 @@
+# Solver unit tests: integrators against closed forms, convergence orders,
+# dense vs sparse systems (docs/integrators.md).
+railmodal_add_test(solver_test
+  SOURCES test_phi_functions.cpp test_decoupled.cpp test_newmark.cpp test_dormand_prince.cpp test_systems.cpp
+  LIBS railmodal_solver)
+# Own executable: it interposes malloc to count allocations.
+railmodal_add_test(solver_allocation_test SOURCES test_allocation.cpp LIBS railmodal_solver)
+
+# Per-step cost benchmark, run by hand (not a test).
+add_executable(solver_bench bench_integrators.cpp)
+target_link_libraries(solver_bench PRIVATE railmodal_solver)
+set_target_properties(solver_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

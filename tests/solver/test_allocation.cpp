@@ -1,0 +1,119 @@
+// The stepping loops do not allocate: every allocation of the process is
+// counted (malloc, calloc and realloc interposed; operator new and Eigen go
+// through malloc), and an integration over twice the time must allocate
+// exactly as often as the shorter one. Own executable, because of the
+// interposition.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <limits>
+
+#include "solver/integrators.hpp"
+#include "solver_test_support.hpp"
+
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t count, size_t size);
+void* __libc_realloc(void* pointer, size_t size);
+}
+
+namespace {
+std::atomic<long> allocation_count{0};
+}
+
+extern "C" void* malloc(size_t size) {
+  allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(size_t count, size_t size) {
+  allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* pointer, size_t size) {
+  allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(pointer, size);
+}
+
+namespace railmodal::solver {
+namespace {
+
+using Integrate = std::function<IntegrationResult(double t_end)>;
+
+long allocations_of(const Integrate& integrate, double t_end) {
+  const long before = allocation_count.load();
+  const auto result = integrate(t_end);
+  const long during = allocation_count.load() - before;
+  EXPECT_GT(result.steps, 10);
+  return during;
+}
+
+// Warm-up first (BLAS/LAPACK allocate their buffers once per process), then
+// T and 2T: equal counts mean nothing per step allocates. The fewest of three
+// runs each, because the setup's multithreaded LAPACK calls occasionally
+// allocate a thread buffer more (that only ever adds).
+void expect_no_allocation_per_step(const Integrate& integrate) {
+  allocations_of(integrate, 0.1);
+  long shorter = std::numeric_limits<long>::max(), longer = shorter;
+  for (int run = 0; run < 3; ++run) {
+    shorter = std::min(shorter, allocations_of(integrate, 0.1));
+    longer = std::min(longer, allocations_of(integrate, 0.2));
+  }
+  EXPECT_GT(shorter, 0);  // the counter sees allocations at all (setup, outputs)
+  EXPECT_EQ(shorter, longer);
+}
+
+// A coupled system with a free mass, so that both the decoupled coordinates
+// and the exact block are stepped.
+DenseSecondOrderSystem dense_model() {
+  MatrixXd k = MatrixXd::Zero(3, 3), c = MatrixXd::Zero(3, 3);
+  k.bottomRightCorner(2, 2) << 4000.0, -300.0, 200.0, 9000.0;
+  c.bottomRightCorner(2, 2) << 2.0, 5.0, -5.0, 3.0;
+  return DenseSecondOrderSystem(MatrixXd(), c, k, test::random_matrix(3, 2, 1), test::random_matrix(2, 3, 2),
+                                test::random_matrix(2, 2, 3));
+}
+
+SparseSecondOrderSystem sparse_model() {
+  const auto dense = dense_model();
+  const MatrixXd m = MatrixXd::Identity(3, 3) * 2.0;
+  MatrixXd k = MatrixXd::Identity(3, 3) * 5000.0;
+  k(0, 1) = k(1, 0) = -100.0;
+  return SparseSecondOrderSystem(m.sparseView(), (0.001 * k).sparseView(), k.sparseView(), dense.load(),
+                                 dense.output_rows());
+}
+
+const LoadFunction load = [](double t, VectorXd& f) { f << std::sin(50.0 * t), 1.0 + t; };
+
+TEST(Allocation, SteppingLoopsDoNotAllocate) {
+  const auto dense = dense_model();
+  const auto sparse = sparse_model();
+  DecoupledOptions zoh;
+  zoh.hold = LoadHold::zero_order;
+  for (const SecondOrderSystem* system :
+       {static_cast<const SecondOrderSystem*>(&dense), static_cast<const SecondOrderSystem*>(&sparse)}) {
+    SCOPED_TRACE(system == &dense ? "dense system" : "sparse system");
+    const std::vector<std::pair<const char*, Integrate>> schemes = {
+        {"decoupled FOH",
+         [&](double t) {
+           return integrate_decoupled(*system, load, {t, 1e-4, 1e-3}, {});
+         }},
+        {"decoupled ZOH",
+         [&](double t) {
+           return integrate_decoupled(*system, load, {t, 1e-4, 1e-3}, zoh);
+         }},
+        {"Newmark",
+         [&](double t) {
+           return integrate_newmark(*system, load, {t, 1e-4, 1e-3});
+         }},
+        {"Dormand-Prince", [&](double t) {
+           return integrate_dormand_prince(*system, load, {t, 0.0, 1e-3}, {});
+         }}};
+    for (const auto& [name, integrate] : schemes) {
+      SCOPED_TRACE(name);
+      expect_no_allocation_per_step(integrate);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace railmodal::solver

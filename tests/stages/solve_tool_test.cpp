@@ -1,0 +1,108 @@
+// railmodal-solve as a user runs it: a small 1D rail through every stage, then the solve tool's result
+// artifact and its errors on bad input (each names the file and field, exits 2, writes nothing).
+#include <gtest/gtest.h>
+
+#include "common/artifact.hpp"
+#include "tests/common/scratch_dir.hpp"
+#include "tests/stages/tool_runner.hpp"
+
+namespace railmodal::testing {
+namespace {
+
+class SolveToolTest : public ScratchDirTest {
+ protected:
+  void SetUp() override {
+    ScratchDirTest::SetUp();
+    const std::string dir = file("").string();
+    // A short cyclic beam (20 elements) keeps every stage well under a second.
+    ASSERT_EQ(run(tool("railmodal-mesh-beam") + " --length 10 --elements 20 -o " + dir + "b.mesh.h5").status,
+              0);
+    ASSERT_EQ(
+        run(tool("railmodal-assemble") + " --mesh " + dir +
+            "b.mesh.h5 --young 210e9 --second-moment 3.0383e-5" +
+            " --mass-per-length 60.21 --bed-stiffness 43.7e6 --bed-damping 12.6e3 -o " + dir + "b.fe.h5")
+            .status,
+        0);
+    ASSERT_EQ(
+        run(tool("railmodal-eigs") + " --fe " + dir + "b.fe.h5 --modes 40 -o " + dir + "b.modes.h5").status,
+        0);
+    ASSERT_EQ(run(tool("railmodal-static") + " --fe " + dir + "b.fe.h5 --modes-file " + dir +
+                  "b.modes.h5 --modes 10 --speed 50 -o " + dir + "b.static.h5")
+                  .status,
+              0);
+    write_scenario("s.toml",
+                   "speed = 50\n[load]\ntype = \"constant\"\nforce = [-1e4]\n"
+                   "[time]\nend = 0.002\nstep = 1e-5\n");
+  }
+  ToolRun run(const std::string& command) { return run_command(command + " --quiet", file("stderr.txt")); }
+  void write_scenario(const std::string& name, const std::string& text) { write_text(file(name), text); }
+  std::string solve(const std::string& scenario, const std::string& model, const std::string& out) {
+    return tool("railmodal-solve") + " --scenario " + file(scenario).string() + " " + model + " -o " +
+           file(out).string();
+  }
+  std::string modes_file() const { return file("b.modes.h5").string(); }
+};
+
+TEST_F(SolveToolTest, WritesTheResultWithSamplesAndStatistics) {
+  const ToolRun result =
+      run(solve("s.toml", "--modes-file " + modes_file() + " --modes 10 --scheme newmark", "r.h5"));
+  ASSERT_EQ(result.status, 0) << result.errors;
+  io::ArtifactReader reader(file("r.h5"), "railmodal.result", 1, 1);
+  // 0.002 s at 1e-5 s: 200 steps, 201 samples including t = 0.
+  EXPECT_EQ(reader.read_vector("time").size(), 201);
+  EXPECT_EQ(reader.read_matrix("contact/displacement").cols(), 201);
+  EXPECT_EQ(reader.numeric_attribute("", "steps").value(), 200);
+  EXPECT_EQ(reader.string_attribute("", "scheme").value(), "newmark");
+  EXPECT_EQ(reader.header().inputs.size(), 2u);  // scenario and modes artifact
+}
+
+TEST_F(SolveToolTest, RefusesToReplaceAnExistingResult) {
+  const std::string command = solve("s.toml", "--modes-file " + modes_file(), "r.h5");
+  ASSERT_EQ(run(command).status, 0);
+  const ToolRun again = run(command);
+  EXPECT_EQ(again.status, 2);
+  EXPECT_NE(again.errors.find("r.h5"), std::string::npos) << again.errors;
+}
+
+TEST_F(SolveToolTest, NamesTheMissingScenarioField) {
+  write_scenario("bad.toml",
+                 "speed = 50\n[load]\ntype = \"constant\"\nforce = [-1e4]\n[time]\nstep = 1e-5\n");
+  const ToolRun result = run(solve("bad.toml", "--modes-file " + modes_file(), "r.h5"));
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.errors.find("bad.toml"), std::string::npos) << result.errors;
+  EXPECT_NE(result.errors.find("time.end"), std::string::npos) << result.errors;
+  EXPECT_FALSE(std::filesystem::exists(file("r.h5")));
+}
+
+TEST_F(SolveToolTest, RejectsALoadOfTheWrongSize) {
+  write_scenario(
+      "two.toml",
+      "speed = 50\n[load]\ntype = \"constant\"\nforce = [-1e4, 1]\n[time]\nend = 0.001\nstep = 1e-5\n");
+  const ToolRun result = run(solve("two.toml", "--modes-file " + modes_file(), "r.h5"));
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.errors.find("load.force"), std::string::npos) << result.errors;
+}
+
+TEST_F(SolveToolTest, RejectsAStaticCorrectionOfAnotherSpeedOrModeCount) {
+  write_scenario(
+      "fast.toml",
+      "speed = 80\n[load]\ntype = \"constant\"\nforce = [-1e4]\n[time]\nend = 0.001\nstep = 1e-5\n");
+  const std::string correction = " --static " + file("b.static.h5").string();
+  const ToolRun speed =
+      run(solve("fast.toml", "--modes-file " + modes_file() + " --modes 10" + correction, "r.h5"));
+  EXPECT_EQ(speed.status, 2);
+  EXPECT_NE(speed.errors.find("speed"), std::string::npos) << speed.errors;
+  const ToolRun modes =
+      run(solve("s.toml", "--modes-file " + modes_file() + " --modes 12" + correction, "r.h5"));
+  EXPECT_EQ(modes.status, 2);
+  EXPECT_NE(modes.errors.find("b.static.h5"), std::string::npos) << modes.errors;
+}
+
+TEST_F(SolveToolTest, RejectsAModelFileOfAnotherSchema) {
+  const ToolRun result = run(solve("s.toml", "--modes-file " + file("b.fe.h5").string(), "r.h5"));
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.errors.find("b.fe.h5"), std::string::npos) << result.errors;
+}
+
+}  // namespace
+}  // namespace railmodal::testing
