@@ -2,6 +2,7 @@
 # what is stale. Usage (docs/usage.md):
 #   make -C pipelines beam1d                 # 1D moving-element rail, the three solutions, figure + summary
 #   make -C pipelines beam1d BUILD_DIR=... OUT=...
+#   make -C pipelines rail-mesh [CASE=quick|paper] [PROFILE=<rail profile file>]   # 3D rail mesh + .msh
 # A stage also re-runs when its arguments change: each stage's arguments are kept in a .args file that
 # is rewritten only when they differ.
 
@@ -12,7 +13,7 @@ BIN       := $(abspath $(BUILD_DIR))/bin
 PYTHON    ?= /usr/bin/python3
 PIPE      := $(ROOT)/pipelines
 
-.PHONY: all beam1d clean
+.PHONY: all beam1d rail-mesh clean
 all: beam1d
 
 # $(call args_file,path,arguments): path of a file holding `arguments`, rewritten only when they change.
@@ -76,6 +77,19 @@ $(B1)/summary.json: $(PIPE)/plot/beam1d_summary.py $(B1_RESULTS) $(B1)/analytic.
 
 # No recipe of its own, so `make -q beam1d` tells whether anything is stale.
 beam1d: $(B1)/summary.json
+
+# ---------------------------------------------------------------------------------------------------------
+# 3D rail: CASE selects the preset (cases/rail-$(CASE).mk), PROFILE another rail profile than UIC60.
+CASE ?= quick
+include $(PIPE)/cases/rail-$(CASE).mk
+PROFILE ?= $(RAIL_PROFILE)
+RAIL := $(abspath $(OUT))/rail-$(CASE)-$(basename $(notdir $(PROFILE)))
+
+$(RAIL)/rail.mesh.h5: $(BIN)/railmodal-mesh-rail $(PROFILE) \
+                      $(call args_file,$(RAIL)/args/mesh,-p $(abspath $(PROFILE)) $(RAIL_MESH_ARGS))
+	$< -p $(PROFILE) $(RAIL_MESH_ARGS) --overwrite --quiet -o $@
+# No recipe of its own, so `make -q rail-mesh` tells whether anything is stale.
+rail-mesh: $(RAIL)/rail.mesh.h5
 
 clean:
 	rm -rf $(abspath $(OUT))

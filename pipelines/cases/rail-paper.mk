@@ -7,19 +7,7 @@
 # 3 (4 + (1.5 B + 2) / n_quads) DOFs per element for a section of n_quads with B outline edges, about 15
 # for any section fine enough for a rail; the reference's 20.1 is out of reach, so its element count and
 # its DOF count cannot both be met. This case holds the DOFs, the size of the eigenproblem, within 10 %.
-# Profile of the rail (docs/profile-format.md); the pipeline's PROFILE=<file> replaces it.
-RAIL_PROFILE := $(ROOT)/mesher/profiles/uic60.toml
-# Section mesh: target edge length of the quadrilaterals (m); edge length at the crown top and radius of
-# the refined zone around it (m; 0: no local refinement).
+include $(ROOT)/pipelines/cases/rail-mesh.mk
+# Target edge length of the section quadrilaterals (m); element length over the uniform outer part (m).
 RAIL_SECTION_SIZE := 0.02
-RAIL_CONTACT_SIZE := 0
-RAIL_CONTACT_RADIUS := 0
-# Along x: cyclic period L (m), element length at the contact section x = 0 (m), share of the half-length
-# over which the element length grows linearly, element length over the uniform rest (m).
-RAIL_LENGTH := 42
-RAIL_H0 := 0.01
-RAIL_GRADED_FRACTION := 0.6
 RAIL_H_OUTER := 0.55
-RAIL_MESH_ARGS := --section-size $(RAIL_SECTION_SIZE) --contact-size $(RAIL_CONTACT_SIZE) \
-                  --contact-radius $(RAIL_CONTACT_RADIUS) --length $(RAIL_LENGTH) --h0 $(RAIL_H0) \
-                  --graded-fraction $(RAIL_GRADED_FRACTION) --h-outer $(RAIL_H_OUTER)

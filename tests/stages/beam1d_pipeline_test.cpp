@@ -40,6 +40,9 @@ TEST_F(Beam1dPipelineTest, ReproducesTheClosedFormAndTheStaticCorrection) {
   // 50 modes alone must show the truncation offset the correction removes (several times larger).
   EXPECT_GT(std::abs(summary["modal_truncation_offset_relative"].get<double>()),
             5 * std::abs(summary["corrected_vs_physical_relative"].get<double>()));
+  // All 200 modes kept: the modal model is the physical one in another basis, so the two decoupled
+  // solutions agree to the eigen-decompositions' round-off.
+  EXPECT_LT(summary["runs"]["allmodes.decoupled-foh"]["discrepancy_vs_physical"].get<double>(), 1e-9);
   // All modes with FOH against Dormand-Prince at RelTol 1e-10: both converge to the same solution.
   EXPECT_LT(summary["discrepancy_allmodes_foh_vs_rk_tight"].get<double>(), 1e-6);
   EXPECT_LT(summary["discrepancy_corrected"].get<double>(), summary["discrepancy_modal"].get<double>());
