@@ -433,7 +433,7 @@ struct ArtifactReader::Impl {
 
   void read_header(const std::string& expected_schema, int min_version, int max_version) {
     header.schema = required_string("schema");
-    if (header.schema != expected_schema)
+    if (!expected_schema.empty() && header.schema != expected_schema)
       fail_file("is a " + header.schema + " artifact, expected " + expected_schema);
     if (h5::attribute_kind(file.get(), "schema_version") != h5::AttributeKind::integer)
       fail_file("has no integer attribute 'schema_version'");
@@ -571,6 +571,13 @@ ArtifactReader::ArtifactReader(std::filesystem::path path, const std::string& ex
 }
 
 ArtifactReader::~ArtifactReader() = default;
+
+std::string ArtifactReader::schema_of(const std::filesystem::path& path) {
+  Impl impl;
+  impl.path = path;
+  impl.open(0, std::numeric_limits<int>::max(), "");  // "": any schema
+  return impl.header.schema;
+}
 
 const ArtifactHeader& ArtifactReader::header() const {
   return impl_->header;

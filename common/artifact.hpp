@@ -120,6 +120,9 @@ class ArtifactReader {
                  int max_version);
   ~ArtifactReader();
   ArtifactReader(const ArtifactReader&) = delete;
+  // The `schema` of an artifact of any kind (a tool that accepts several, such as railmodal-assemble,
+  // dispatches on it); InputError as the constructor for a missing or non-artifact file.
+  static std::string schema_of(const std::filesystem::path& path);
   ArtifactReader& operator=(const ArtifactReader&) = delete;
 
   const ArtifactHeader& header() const;

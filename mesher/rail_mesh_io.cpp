@@ -81,6 +81,24 @@ struct Reader {
   }
 };
 
+// The assembler sums the layers of one colour in parallel on the premise that an element touches only the
+// two stations of its layer; a file that breaks it is rejected here instead of being assembled with races.
+void require_elements_within_layers(const RailMesh& m, const Reader& r) {
+  const double tolerance = 1e-9 * m.length;
+  for (Eigen::Index e = 0; e < m.elements.rows(); ++e) {
+    const Eigen::Index layer = m.element_layer[e];
+    const double start = m.stations[layer], end = m.stations[layer + 1];
+    for (Eigen::Index a = 0; a < m.elements.cols(); ++a) {
+      double x = m.nodes(m.elements(e, a), 0);
+      if (m.cyclic && x < start - tolerance) x += m.length;  // the closing layer ends on the seam at -L/2
+      if (x < start - tolerance || x > end + tolerance)
+        r.fail("elements/layer", "element " + std::to_string(e) + " has a node outside its layer " +
+                                     std::to_string(layer) + " [" + std::to_string(start) + ", " +
+                                     std::to_string(end) + "] m");
+    }
+  }
+}
+
 }  // namespace
 
 void write_rail_mesh(const RailMesh& m, const RailMeshReport& report, io::ArtifactWriter& w) {
@@ -132,6 +150,7 @@ RailMesh read_rail_mesh(const std::filesystem::path& path) {
   if (m.stations.size() < 2 ||
       std::abs(m.stations[m.stations.size() - 1] - m.stations[0] - m.length) > 1e-9 * m.length)
     r.fail("stations/x", "does not span the length L");
+  require_elements_within_layers(m, r);
   return m;
 }
 

@@ -3,14 +3,17 @@
 add_library(railmodal_modal
   beam_element.cpp
   eigensolver.cpp
+  slicing_eigensolver.cpp
   fe_model.cpp
   moving_load_closed_form.cpp
   reduced_model.cpp
+  solid_assembly.cpp
+  solid_element.cpp
   static_correction.cpp
 )
 target_include_directories(railmodal_modal PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railmodal_modal PUBLIC railmodal_common railmodal_mesher
-  PRIVATE railmodal::suitesparse)
+  PRIVATE railmodal::suitesparse railmodal::arpack OpenMP::OpenMP_CXX)
 
 # Stage tools: mesh -> FE matrices -> base modes / reduced model -> static correction; closed-form reference.
 foreach(tool railmodal-assemble railmodal-eigs railmodal-static railmodal-beam-analytic)

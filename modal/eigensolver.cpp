@@ -10,8 +10,6 @@
 
 namespace railmodal::modal {
 
-namespace {
-
 double one_norm(const Eigen::SparseMatrix<double>& a) {
   double norm = 0.0;
   for (Eigen::Index j = 0; j < a.outerSize(); ++j) {
@@ -22,16 +20,17 @@ double one_norm(const Eigen::SparseMatrix<double>& a) {
   return norm;
 }
 
-void require_symmetric(const Eigen::SparseMatrix<double>& a, const char* name) {
+void require_symmetric(const Eigen::SparseMatrix<double>& a, const char* solver, const char* name) {
   const Eigen::SparseMatrix<double> at = a.transpose();
   const double asymmetry = one_norm(a - at);
   // Assembly sums the same element entries in either order: round-off only.
   if (asymmetry > 1e-12 * one_norm(a)) {
-    throw NumericalError(log::cat("dense eigensolver: the ", name,
-                                  " matrix is not symmetric (|A - AT|_1 / |A|_1 = ", asymmetry / one_norm(a),
-                                  ")"));
+    throw NumericalError(log::cat(solver, ": the ", name, " matrix is not symmetric (|A - AT|_1 / |A|_1 = ",
+                                  asymmetry / one_norm(a), ")"));
   }
 }
+
+namespace {
 
 Eigen::Index selected_count(const Eigen::VectorXd& omega, const ModeSelection& selection) {
   if (selection.count.has_value() == selection.max_frequency_hz.has_value()) {
@@ -64,8 +63,8 @@ EigenPairs DenseEigensolver::lowest_modes(const Eigen::SparseMatrix<double>& sti
     throw InputError("dense eigensolver: " + std::to_string(n) + " DOFs exceed its limit of " +
                      std::to_string(kMaxDofs) + " (a sparse shift-invert solver is needed)");
   }
-  require_symmetric(stiffness, "stiffness");
-  require_symmetric(mass, "mass");
+  require_symmetric(stiffness, "dense eigensolver", "stiffness");
+  require_symmetric(mass, "dense eigensolver", "mass");
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(
       Eigen::MatrixXd(stiffness), Eigen::MatrixXd(mass), Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
   if (solver.info() != Eigen::Success) {

@@ -41,6 +41,11 @@ class DenseEigensolver final : public SymmetricEigensolver {
                           const ModeSelection& selection) const override;
 };
 
+// Shared by the solvers: max column sum |a_ij|, and NumericalError
+// "<solver>: the <name> matrix is not symmetric" beyond round-off.
+double one_norm(const Eigen::SparseMatrix<double>& a);
+void require_symmetric(const Eigen::SparseMatrix<double>& a, const char* solver, const char* name);
+
 // Accuracy of computed modes, measured independently of the solver (eq. 2.7):
 // backward error η_r = ‖K φ − ω² M φ‖ / ((‖K‖ + ω² ‖M‖) ‖φ‖) (1-norms of the
 // matrices, 2-norms of the vectors) and max |ΦᵀMΦ − I|.

@@ -11,8 +11,6 @@ namespace railmodal::modal {
 
 namespace {
 
-constexpr const char* kBeamModel = "beam1d_moving_frame";
-
 using ElementMatrix = Matrix4d BeamElementMatrices::*;
 
 std::array<int, 4> element_dofs(const mesher::BeamMesh& mesh, Eigen::Index e) {
@@ -98,13 +96,14 @@ void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer) {
   writer.write("matrices/Kcw", fe.Kcw, "N s/m^2");
   writer.write("dofs/contact", fe.contact_dofs, "index");
   writer.write("dofs/output", fe.output_dofs, "index");
-  writer.set_attribute("", "model", kBeamModel);
+  writer.set_attribute("", "model", fe.model);
   writer.set_attribute("", "n_dofs", static_cast<long long>(fe.dof_count()));
 }
 
 FeModel read_fe_model(const std::filesystem::path& path) {
   const io::ArtifactReader reader(path, kFeSchema, kFeSchemaVersion, kFeSchemaVersion);
   FeModel fe;
+  fe.model = reader.string_attribute("", "model").value_or(kBeamModel);
   fe.M = reader.read_sparse("matrices/M");
   const Eigen::Index n = fe.M.rows();
   if (fe.M.cols() != n || n == 0) {

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <filesystem>
+#include <string>
 
 #include "mesher/beam_mesh.hpp"
 #include "modal/beam_element.hpp"
@@ -24,8 +25,10 @@ using SparseMatrix = Eigen::SparseMatrix<double>;  // CSC
 
 inline constexpr const char* kFeSchema = "railmodal.fe";
 inline constexpr int kFeSchemaVersion = 1;
+inline constexpr const char* kBeamModel = "beam1d_moving_frame";
 
 struct FeModel {
+  std::string model = kBeamModel;        // root attribute `model`: which assembly made the matrices
   SparseMatrix M, K, G, A, Kw, Cw, Kcw;  // eqs. 2.1–2.4, n_dofs square
   Eigen::VectorXi contact_dofs;          // loaded DOFs
   Eigen::VectorXi output_dofs;

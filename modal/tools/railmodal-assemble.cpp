@@ -1,51 +1,95 @@
-//                 railmodal-assemble: moving-frame FE matrices of the 1D rail
+//                 railmodal-assemble: moving-frame FE matrices of the rail (1D beam or 3D solid)
 //
 // Sample runs:
 //   railmodal-assemble --mesh beam.mesh.h5 -o beam.fe.h5
 //   railmodal-assemble --mesh beam.mesh.h5 -E 210e9 -I 3038.3e-8 --mass-per-length 60.21 -k 43.7e6 -c 12.6e3
 //   -o beam.fe.h5
+//   railmodal-assemble --mesh rail.mesh.h5 -o rail.fe.h5
+//   railmodal-assemble --mesh rail.mesh.h5 --young 210e9 --poisson 0.3 --density 7850 --bed-stiffness 43.7e6
+//   --bed-damping 12.6e3 --bed-longitudinal-fraction 0.1 --bed-lateral-fraction 0.8 -o rail.fe.h5
 //
-// Description: assembles the Hermite Euler–Bernoulli elements of a beam mesh
-// into the speed-independent matrices of the rail in the frame moving with
-// the vehicle (docs/formulation.md §2, eq. R):
+// Description: assembles the speed-independent matrices of the rail in the frame moving with the vehicle
+// (docs/formulation.md §2, eq. R):
 //     M q̈ + (Cw − 2V G) q̇ + (K + Kw − V² A + V Kcw) q = F
-// on a viscoelastic Winkler bed (k, c per unit rail length). The loaded DOF
-// is the vertical displacement of the contact node. Writes railmodal.fe
-// (docs/artifacts.md); its `parameters` hold E, I, ρA, k, c.
+// on a viscoelastic Winkler bed (k, c per unit rail length). The mesh artifact's schema picks the model:
+// - railmodal.beam_mesh: Hermite Euler–Bernoulli elements (E, I, ρA); the loaded DOF is the vertical
+//   displacement of the contact node; `model` = beam1d_moving_frame.
+// - railmodal.rail_mesh: 20-node hexahedra (E, ν, ρ, §1) and the bed on the foot-bottom faces, spread
+//   over the foot width (§2; longitudinal and lateral bed = fractions of the vertical); the loaded DOFs
+//   are x, y, z of the contact node; `model` = rail3d_moving_frame.
+// Writes railmodal.fe (docs/artifacts.md); its `parameters` hold every option.
+#include <chrono>
 #include <string>
 
+#include "common/artifact.hpp"
+#include "common/error.hpp"
 #include "common/log.hpp"
 #include "common/stage_tool.hpp"
 #include "mesher/beam_mesh.hpp"
+#include "mesher/rail_mesh_io.hpp"
 #include "modal/fe_model.hpp"
+#include "modal/solid_assembly.hpp"
 #include "modal/tools/beam_property_options.hpp"
 
-int main(int argc, char** argv) {
-  railmodal::StageTool tool("assemble", "Moving-frame FE matrices of the 1D rail on a Winkler bed.");
+namespace rmod = railmodal::modal;
 
-  // 1. Options: the mesh, the section and bed properties, the output file.
+int main(int argc, char** argv) {
+  railmodal::StageTool tool("assemble",
+                            "Moving-frame FE matrices of the rail (1D beam or 3D solid) on a Winkler bed.");
+
+  // 1. Options: the mesh, the 1D section or the 3D material, the bed, the output file. E, k, c are shared
+  //    by both models; -I and --mass-per-length concern the 1D beam, --poisson ... the 3D rail.
   std::string mesh_path, out_path = "beam.fe.h5";
-  railmodal::modal::BeamProperties properties;
-  tool.app().add_option("--mesh", mesh_path, "beam mesh artifact (railmodal.beam_mesh)")->required();
-  railmodal::modal::add_beam_property_options(tool.app(), properties);
-  tool.app().add_option("-o,--out", out_path, "FE artifact to write (railmodal.fe)");
+  rmod::BeamProperties beam;
+  rmod::SolidMaterial material;
+  rmod::WinklerBed bed;
+  CLI::App& app = tool.app();
+  app.add_option("--mesh", mesh_path, "mesh artifact (railmodal.beam_mesh or railmodal.rail_mesh)")
+      ->required();
+  rmod::add_beam_property_options(app, beam);
+  app.add_option("--poisson", material.poisson, "3D: Poisson's ratio nu");
+  app.add_option("--density", material.density, "3D: density rho (kg/m^3)");
+  app.add_option("--bed-longitudinal-fraction", bed.longitudinal_fraction,
+                 "3D: longitudinal (x) bed stiffness and damping / vertical");
+  app.add_option("--bed-lateral-fraction", bed.lateral_fraction,
+                 "3D: lateral (y) bed stiffness and damping / vertical");
+  app.add_option("-o,--out", out_path, "FE artifact to write (railmodal.fe)");
 
   return tool.run(argc, argv, [&] {
-    railmodal::modal::validate(properties, "options");
     railmodal::io::check_destination(out_path, tool.overwrite());
+    const std::string schema = railmodal::io::ArtifactReader::schema_of(mesh_path);
+    auto out = tool.create_artifact(out_path, rmod::kFeSchema, rmod::kFeSchemaVersion, {mesh_path});
+    rmod::FeModel fe;
 
-    // 2. Read the mesh.
-    const railmodal::mesher::BeamMesh mesh = railmodal::mesher::read_beam_mesh(mesh_path);
+    if (schema == railmodal::mesher::kBeamMeshSchema) {
+      // 2a. 1D: Hermite elements by Gauss quadrature, cyclic assembly (eqs. 2.1–2.5).
+      railmodal::modal::validate(beam, "options");
+      fe = rmod::assemble_beam(railmodal::mesher::read_beam_mesh(mesh_path), beam);
+      rmod::write_fe_model(fe, out);
+    } else if (schema == railmodal::mesher::kRailMeshSchema) {
+      // 2b. 3D: hexahedra and the bed faces, cyclic closure from the connectivity (eqs. 1.5–1.8, 2.14).
+      material.young = beam.young;
+      bed.stiffness = beam.bed_stiffness;
+      bed.damping = beam.bed_damping;
+      rmod::validate(material, "options");
+      rmod::validate(bed, "options");
+      const railmodal::mesher::RailMesh mesh = railmodal::mesher::read_rail_mesh(mesh_path);
+      const auto start = std::chrono::steady_clock::now();
+      fe = rmod::assemble_rail(mesh, material, bed);
+      railmodal::log::info(
+          "assembled ", mesh.element_count(), " hexahedra and ", mesh.foot_faces.rows(), " bed faces in ",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), " s");
+      rmod::write_fe_model(fe, out);
+      rmod::write_rail_parameters(mesh, material, bed, fe, out);
+    } else {
+      throw railmodal::InputError("file '" + mesh_path + "': a " + schema + " artifact, expected " +
+                                  railmodal::mesher::kBeamMeshSchema + " or " +
+                                  railmodal::mesher::kRailMeshSchema);
+    }
 
-    // 3. Element matrices by Gauss quadrature, cyclic assembly (eqs. 2.1–2.5).
-    const railmodal::modal::FeModel fe = railmodal::modal::assemble_beam(mesh, properties);
-
-    // 4. Write the artifact.
-    auto out = tool.create_artifact(out_path, railmodal::modal::kFeSchema, railmodal::modal::kFeSchemaVersion,
-                                    {mesh_path});
-    railmodal::modal::write_fe_model(fe, out);
+    // 3. Write the artifact.
     out.commit();
-    railmodal::log::info("wrote ", out_path, ": ", fe.dof_count(), " DOFs, ", fe.M.nonZeros(),
-                         " non-zeros per matrix, contact DOF ", fe.contact_dofs(0));
+    railmodal::log::info("wrote ", out_path, ": ", fe.dof_count(), " DOFs, ", fe.K.nonZeros(),
+                         " non-zeros in K, contact DOF ", fe.contact_dofs(0));
   });
 }

@@ -4,6 +4,7 @@
 //   railmodal-eigs --fe beam.fe.h5 --modes 200 -o beam.modes.h5
 //   railmodal-eigs --fe beam.fe.h5 --max-frequency 5000 -o beam.modes.h5
 //   railmodal-eigs --fe beam.fe.h5 --modes 50 --modal-damping 0.01 -o beam.modes.h5
+//   railmodal-eigs --fe rail.fe.h5 --modes 2000 --solver slicing --slice-modes 120 -o rail.modes.h5
 //
 // Description: the base modes (K + Kw) φ = ω² M φ of a moving-frame FE model
 // (docs/formulation.md §2, eq. 2.6), M-normalised and ascending, each checked
@@ -11,7 +12,10 @@
 // projection: ΦᵀGΦ, ΦᵀAΦ, ΦᵀCwΦ, ΦᵀKcwΦ, the mode rows at the contact and
 // output DOFs, modal damping ζ (eq. 2.7). The reduced model of the first m
 // modes is the leading block of what is stored (eq. 2.8). Writes
-// railmodal.modes (docs/artifacts.md).
+// railmodal.modes (docs/artifacts.md). Solver: dense for small models,
+// spectrum-slicing shift-invert Lanczos with inertia counts (eqs. 2.6a–2.6f)
+// for large ones (--solver auto picks by the DOF count).
+#include <memory>
 #include <numbers>
 #include <string>
 
@@ -21,6 +25,23 @@
 #include "modal/eigensolver.hpp"
 #include "modal/fe_model.hpp"
 #include "modal/reduced_model.hpp"
+#include "modal/slicing_eigensolver.hpp"
+
+namespace {
+
+// Above this many DOFs the dense solve (O(n³), n² memory) loses to slicing.
+constexpr Eigen::Index kAutoSlicingDofs = 3000;
+
+std::unique_ptr<railmodal::modal::SymmetricEigensolver> make_solver(const std::string& name,
+                                                                    Eigen::Index dofs,
+                                                                    Eigen::Index slice_modes) {
+  const bool slicing = name == "slicing" || (name == "auto" && dofs > kAutoSlicingDofs);
+  if (!slicing) return std::make_unique<railmodal::modal::DenseEigensolver>();
+  return std::make_unique<railmodal::modal::SlicingEigensolver>(
+      railmodal::modal::SlicingOptions{.modes_per_slice = slice_modes});
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   railmodal::StageTool tool("eigs", "Base modes and reduced model of a moving-frame FE model.");
@@ -40,12 +61,19 @@ int main(int argc, char** argv) {
   tool.app().add_option("--modal-damping", modal_damping,
                         "modal damping ratio zeta of every mode (the bed damps too)");
   tool.app().add_option("-o,--out", out_path, "modes artifact to write (railmodal.modes)");
+  std::string solver_name = "auto";
+  Eigen::Index slice_modes = railmodal::modal::SlicingOptions{}.modes_per_slice;
+  tool.app()
+      .add_option("--solver", solver_name, "eigensolver: dense, slicing, or auto (dense up to 3000 DOFs)")
+      ->check(CLI::IsMember({"auto", "dense", "slicing"}));
+  tool.app().add_option("--slice-modes", slice_modes, "target number of modes per slice (slicing solver)");
 
   return tool.run(argc, argv, [&] {
     railmodal::modal::ModeSelection selection;
     if (modes_option->count()) selection.count = modes;
     if (frequency_option->count()) selection.max_frequency_hz = max_frequency;
     if (!(modal_damping >= 0.0)) throw railmodal::InputError("--modal-damping must be non-negative");
+    if (slice_modes < 1) throw railmodal::InputError("--slice-modes must be positive");
     railmodal::io::check_destination(out_path, tool.overwrite());
 
     // 2. Read the FE matrices.
@@ -54,7 +82,7 @@ int main(int argc, char** argv) {
     // 3. Base modes of the symmetric pencil (K + Kw, M) (eq. 2.6).
     const railmodal::modal::SparseMatrix stiffness = fe.K + fe.Kw;
     const railmodal::modal::EigenPairs pairs =
-        railmodal::modal::DenseEigensolver{}.lowest_modes(stiffness, fe.M, selection);
+        make_solver(solver_name, fe.dof_count(), slice_modes)->lowest_modes(stiffness, fe.M, selection);
 
     // 4. Check every mode independently of the solver (eq. 2.7).
     const railmodal::modal::ModeQuality quality = railmodal::modal::mode_quality(stiffness, fe.M, pairs);

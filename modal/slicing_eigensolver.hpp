@@ -1,0 +1,39 @@
+// Sparse shift-invert Lanczos eigensolver with spectrum slicing for the base
+// modes (K + Kw) φ = ω² M φ of large 3D meshes (docs/formulation.md §2.6,
+// eqs. 2.6a–2.6f): ARPACK (mode 3) on slices of the spectrum, one sparse
+// LDLᵀ of K − σM per shift reused for all its solves, and the Sturm-sequence
+// (inertia) count of K − σM at every slice boundary proving that no mode was missed.
+#pragma once
+
+#include "modal/eigensolver.hpp"
+
+namespace railmodal::modal {
+
+struct SlicingOptions {
+  // Target number of modes per slice (Krylov basis ~2.5x this, eq. 2.6c).
+  Eigen::Index modes_per_slice = 100;
+  // Test hook: in this slice (0-based) drop the found mode nearest the shift on
+  // every attempt, so the inertia check must fail (-1: off).
+  int sabotage_slice = -1;
+};
+
+class SlicingEigensolver final : public SymmetricEigensolver {
+ public:
+  explicit SlicingEigensolver(SlicingOptions options = {});
+  // Lowest modes, M-orthonormal and ascending; NumericalError naming the slice
+  // when the modes found in a slice differ from its inertia count (eq. 2.6d).
+  EigenPairs lowest_modes(const Eigen::SparseMatrix<double>& stiffness,
+                          const Eigen::SparseMatrix<double>& mass,
+                          const ModeSelection& selection) const override;
+
+ private:
+  SlicingOptions options_;
+};
+
+// Number of eigenvalues λ < σ of K φ = λ M φ (M SPD): the negative pivots of
+// the LDLᵀ of K − σM (Sylvester's law of inertia, eq. 2.6b). NumericalError
+// when σ is (numerically) an eigenvalue.
+Eigen::Index count_eigenvalues_below(const Eigen::SparseMatrix<double>& stiffness,
+                                     const Eigen::SparseMatrix<double>& mass, double sigma);
+
+}  // namespace railmodal::modal

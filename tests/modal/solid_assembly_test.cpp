@@ -1,0 +1,434 @@
+// The 3D solid rail assembly (docs/formulation.md §1, §2, eqs. 1.5–1.8, 2.14), checked against what it was
+// not derived from: linear-field patch test against the closed-form strain energy, the rigid-body null space,
+// ρ·volume, the Timoshenko bending dispersion of a cyclic bar, the harmonic-field integrals of G, A and
+// K_cw, and the bed totals k_i L, c_i L.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <random>
+
+#include "common/artifact.hpp"
+#include "common/error.hpp"
+#include "mesher/profile.hpp"
+#include "mesher/rail_mesh.hpp"
+#include "mesher/rail_mesh_element.hpp"
+#include "mesher/rail_mesh_io.hpp"
+#include "mesher/section_mesh.hpp"
+#include "mesher/section_properties.hpp"
+#include "modal/solid_assembly.hpp"
+#include "modal/solid_element.hpp"
+
+namespace rm = railmodal::mesher;
+namespace rmod = railmodal::modal;
+using std::numbers::pi;
+
+namespace {
+
+const rmod::SolidMaterial kSteel{};  // E = 210 GPa, ν = 0.3, ρ = 7850 kg/m³
+
+// Structured 8-node section of the rectangle [−w/2, w/2] × [0, h] with ny × nz quadrilaterals (ny even, so
+// that a node sits at the crown top y = 0): corners first, then mid-side nodes; counter-clockwise outline.
+rm::SectionMesh rectangle_section(double w, double h, int ny, int nz) {
+  rm::SectionMesh s;
+  const int corners = (ny + 1) * (nz + 1);
+  auto corner = [&](int j, int k) { return k * (ny + 1) + j; };
+  auto horizontal = [&](int j, int k) { return corners + k * ny + j; };  // (j,k)–(j+1,k)
+  auto vertical = [&](int j, int k) { return corners + (nz + 1) * ny + k * (ny + 1) + j; };  // (j,k)–(j,k+1)
+  s.corner_count = corners;
+  s.nodes.resize(corners + (nz + 1) * ny + nz * (ny + 1), 2);
+  auto y = [&](double j) { return -0.5 * w + w * j / ny; };
+  auto z = [&](double k) { return h * k / nz; };
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j) {
+      s.nodes.row(corner(j, k)) << y(j), z(k);
+      if (j < ny) s.nodes.row(horizontal(j, k)) << y(j + 0.5), z(k);
+      if (k < nz) s.nodes.row(vertical(j, k)) << y(j), z(k + 0.5);
+    }
+  s.quads.resize(ny * nz, 8);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      s.quads.row(k * ny + j) << corner(j, k), corner(j + 1, k), corner(j + 1, k + 1), corner(j, k + 1),
+          horizontal(j, k), vertical(j + 1, k), horizontal(j, k + 1), vertical(j, k);
+  std::vector<std::array<int, 3>> edges;
+  for (int j = 0; j < ny; ++j) edges.push_back({corner(j, 0), horizontal(j, 0), corner(j + 1, 0)});
+  for (int k = 0; k < nz; ++k) edges.push_back({corner(ny, k), vertical(ny, k), corner(ny, k + 1)});
+  for (int j = ny; j > 0; --j) edges.push_back({corner(j, nz), horizontal(j - 1, nz), corner(j - 1, nz)});
+  for (int k = nz; k > 0; --k) edges.push_back({corner(0, k), vertical(0, k - 1), corner(0, k - 1)});
+  s.boundary_edges.resize(static_cast<Eigen::Index>(edges.size()), 3);
+  for (std::size_t e = 0; e < edges.size(); ++e)
+    for (int a = 0; a < 3; ++a) s.boundary_edges(static_cast<Eigen::Index>(e), a) = edges[e][a];
+  s.contact_node = corner(ny / 2, nz);
+  return s;
+}
+
+// A bar of length L with `layers` equal elements along x (the station x = 0 is in the middle).
+rm::RailMesh rectangle_bar(double w, double h, int ny, int nz, double length, int layers, bool cyclic) {
+  return rm::extrude(rectangle_section(w, h, ny, nz),
+                     Eigen::VectorXd::LinSpaced(layers + 1, -0.5 * length, 0.5 * length), cyclic);
+}
+
+Eigen::MatrixXd dense(const rmod::SparseMatrix& m) {
+  return Eigen::MatrixXd(m);
+}
+
+// Node coordinates with x unwrapped per element are not a global field; for global fields on a cyclic mesh
+// only x-periodic functions are used, evaluated at the stored x.
+template <class Field>
+Eigen::VectorXd nodal_field(const rm::RailMesh& mesh, Field f) {
+  Eigen::VectorXd u(mesh.dof_count());
+  for (Eigen::Index n = 0; n < mesh.node_count(); ++n)
+    u.segment<3>(3 * n) = f(Eigen::Vector3d(mesh.nodes.row(n)));
+  return u;
+}
+
+// The displacement gradient of the linear test field u = B x, and the strain energy density of u,
+// λ (tr ε)² + 2μ ε:ε with ε = sym(B) (eq. 1.6), in closed form.
+const Eigen::Matrix3d kGradient =
+    (Eigen::Matrix3d() << 1e-3, 2e-4, -3e-4, 5e-4, -2e-3, 1e-4, 7e-4, 3e-4, 1.5e-3).finished();
+
+double linear_field_energy_density() {
+  const Eigen::Matrix3d eps = 0.5 * (kGradient + kGradient.transpose());
+  const double nu = kSteel.poisson, E = kSteel.young;
+  const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
+  return lambda * eps.trace() * eps.trace() + 2 * mu * eps.array().square().sum();
+}
+
+// cos kx (or sin kx) along component i.
+Eigen::VectorXd harmonic(const rm::RailMesh& mesh, double k, int i, bool sine) {
+  return nodal_field(mesh, [&](const Eigen::Vector3d& x) {
+    return Eigen::Vector3d((sine ? std::sin(k * x.x()) : std::cos(k * x.x())) * Eigen::Vector3d::Unit(i));
+  });
+}
+
+// The six rigid-body motions t + θ × x (columns).
+Eigen::MatrixXd rigid_modes(const rm::RailMesh& mesh) {
+  Eigen::MatrixXd r(mesh.dof_count(), 6);
+  for (int m = 0; m < 6; ++m)
+    r.col(m) = nodal_field(mesh, [&](const Eigen::Vector3d& x) {
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(m % 3);
+      return Eigen::Vector3d(m < 3 ? e : e.cross(x));
+    });
+  return r;
+}
+
+double relative_asymmetry(const rmod::SparseMatrix& m, double sign) {
+  const rmod::SparseMatrix mt = m.transpose();
+  return (m + sign * mt).norm() / m.norm();  // Frobenius
+}
+
+// A distorted hexahedron: the unit cube's nodes moved by up to 15 % of its side (mid-edge nodes included:
+// the isoparametric map reproduces linear fields for any node positions, as long as det J > 0).
+rmod::HexCoordinates distorted_hex() {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> shift(-0.15, 0.15);
+  rmod::HexCoordinates x;
+  for (int a = 0; a < 20; ++a)
+    for (int i = 0; i < 3; ++i) x(a, i) = 0.5 * (1 + rm::kHex20Reference[a][i]) + shift(random);
+  return x;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- element level
+
+TEST(SolidElement, LinearFieldHasClosedFormStrainEnergy) {
+  // Patch test at element level: u = B x gives the constant strain ε = sym(B), so uᵀKu must be exactly
+  // V (λ (tr ε)² + 2μ ε:ε) (eq. 1.6); any error in B, D or the Jacobian breaks it.
+  const rmod::HexCoordinates x = distorted_hex();
+  const rmod::SolidElementMatrices e = rmod::solid_element_matrices(x, kSteel, 0);
+  Eigen::Matrix<double, 60, 1> u;
+  for (int a = 0; a < 20; ++a) u.segment<3>(3 * a) = kGradient * x.row(a).transpose();
+  const double energy = e.volume * linear_field_energy_density();
+  // 3x3x3 Gauss is not exact on a distorted element (rational integrand), but a constant strain field
+  // gives a constant integrand times det J, whose integral is the volume: round-off only.
+  EXPECT_NEAR(u.dot(e.K * u) / energy, 1.0, 1e-10);
+  // Σ_ab ∫N_a N_b = ∫1 (the shape functions sum to one): the mass integral and the volume agree.
+  EXPECT_NEAR(e.n_n.sum(), e.volume, 1e-12 * e.volume);  // Σ N_a = 1
+}
+
+TEST(SolidElement, RigidBodyMotionsAreInTheNullSpaceOfK) {
+  const rmod::HexCoordinates x = distorted_hex();
+  const rmod::SolidElementMatrices e = rmod::solid_element_matrices(x, kSteel, 0);
+  for (int m = 0; m < 6; ++m) {
+    Eigen::Matrix<double, 60, 1> u;
+    for (int a = 0; a < 20; ++a) {
+      const Eigen::Vector3d t = Eigen::Vector3d::Unit(m % 3), p = x.row(a).transpose();
+      u.segment<3>(3 * a) = m < 3 ? t : Eigen::Vector3d(t.cross(p));
+    }
+    // Round-off: K entries ~ E h, sums of ~60 of them.
+    EXPECT_LT((e.K * u).norm(), 1e-12 * e.K.norm() * u.norm()) << "rigid mode " << m;
+  }
+  // The element has exactly 6 zero eigenvalues: the 7th is a deformation mode, far from round-off.
+  const Eigen::SelfAdjointEigenSolver<rmod::Matrix60d> eig(e.K);
+  EXPECT_LT(std::abs(eig.eigenvalues()[5]), 1e-12 * eig.eigenvalues()[59]);
+  EXPECT_GT(eig.eigenvalues()[6], 1e-4 * eig.eigenvalues()[59]);
+}
+
+TEST(SolidElement, InvertedElementIsANumericalErrorNamingIt) {
+  rmod::HexCoordinates x = distorted_hex();
+  x.col(0) *= -1.0;  // a mirror image: det J < 0 everywhere
+  try {
+    rmod::solid_element_matrices(x, kSteel, 42);
+    FAIL() << "no error";
+  } catch (const railmodal::NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("solid element 42"), std::string::npos) << e.what();
+  }
+}
+
+// ---------------------------------------------------------------- assembled, free segment
+
+TEST(SolidAssembly, PatchTestOnADistortedFreeBar) {
+  // Interior nodes moved at random: a linear field must leave no residual K u there (the classical patch
+  // test), and uᵀKu must be the closed-form strain energy of the whole bar.
+  rm::RailMesh mesh = rectangle_bar(0.1, 0.2, 2, 2, 0.8, 4, false);
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> shift(-0.2, 0.2);
+  std::vector<bool> interior(static_cast<std::size_t>(mesh.node_count()));
+  for (Eigen::Index n = 0; n < mesh.node_count(); ++n) {
+    const Eigen::Vector3d p = mesh.nodes.row(n);
+    interior[n] =
+        std::abs(p.x()) < 0.4 - 1e-9 && std::abs(p.y()) < 0.05 - 1e-9 && p.z() > 1e-9 && p.z() < 0.2 - 1e-9;
+    if (interior[n])
+      mesh.nodes.row(n) +=
+          Eigen::RowVector3d(0.2 * shift(random), 0.05 * shift(random), 0.05 * shift(random));
+  }
+  const rmod::FeModel fe = rmod::assemble_rail(mesh, kSteel, rmod::WinklerBed{});
+  const Eigen::VectorXd u =
+      nodal_field(mesh, [&](const Eigen::Vector3d& x) { return Eigen::Vector3d(kGradient * x); });
+  const Eigen::VectorXd f = fe.K * u;
+  double interior_residual = 0.0;
+  int interior_count = 0;
+  for (Eigen::Index n = 0; n < mesh.node_count(); ++n)
+    if (interior[n]) {
+      interior_residual = std::max(interior_residual, f.segment<3>(3 * n).norm());
+      ++interior_count;
+    }
+  EXPECT_GT(interior_count, 5);
+  EXPECT_LT(interior_residual, 1e-10 * f.lpNorm<Eigen::Infinity>());
+  // The volume as integrated (Σ_e ∫det J, the x-translation's mass over ρ), which the interior moves leave
+  // at w h L up to the quadrature of the distorted elements.
+  const Eigen::VectorXd t = rigid_modes(mesh).col(0);
+  const double volume = t.dot(fe.M * t) / kSteel.density;
+  EXPECT_NEAR(volume / (0.1 * 0.2 * 0.8), 1.0, 1e-6);
+  EXPECT_NEAR(u.dot(f) / (volume * linear_field_energy_density()), 1.0, 1e-10);
+}
+
+TEST(SolidAssembly, FreeSegmentHasSixRigidBodyModesAndMassRhoV) {
+  const rm::RailMesh mesh = rectangle_bar(0.06, 0.1, 2, 2, 0.8, 4, false);
+  const rmod::FeModel fe = rmod::assemble_rail(mesh, kSteel, rmod::WinklerBed{});
+  const Eigen::MatrixXd r = rigid_modes(mesh);
+  for (int m = 0; m < 6; ++m)
+    EXPECT_LT((fe.K * r.col(m)).norm(), 1e-12 * fe.K.norm() * r.col(m).norm()) << "rigid mode " << m;
+  // Exactly six: the dense generalised spectrum has six zeros, the seventh is a bending mode.
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(dense(fe.K), dense(fe.M));
+  const Eigen::VectorXd lambda = eig.eigenvalues();
+  EXPECT_LT(std::abs(lambda[5]), 1e-9 * lambda[6]);
+  EXPECT_GT(lambda[6], 1.0);  // (rad/s)²: the first bending mode of a 0.8 m bar is ~10² Hz
+  // Total mass, each direction: 1ᵀ M_i 1 = ρ w h L (eq. 1.7), and the translation's kinetic energy.
+  const double mass = kSteel.density * 0.06 * 0.1 * 0.8;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.col(i).dot(fe.M * r.col(i)) / mass, 1.0, 1e-12);
+}
+
+// ---------------------------------------------------------------- cyclic bar: Timoshenko and G, A
+
+namespace {
+
+// Lower root ω of the Timoshenko dispersion relation for a wave of wavenumber k (free bar, no foundation):
+//   (ρ²I/κG) ω⁴ − (ρA + ρI k² + EIρ k²/κG) ω² + EI k⁴ = 0.
+double timoshenko_omega(double k, double E, double nu, double rho, double area, double I, double kappa) {
+  const double G = E / (2 * (1 + nu));
+  const double a = rho * rho * I / (kappa * G),
+               b = rho * area + rho * I * k * k + E * I * rho * k * k / (kappa * G),
+               c = E * I * std::pow(k, 4);
+  return std::sqrt((b - std::sqrt(b * b - 4 * a * c)) / (2 * a));
+}
+
+// Relative error of the computed frequency nearest to the reference.
+double nearest_error(const Eigen::VectorXd& omega, double reference) {
+  double best = 1e300;
+  for (double w : omega) best = std::min(best, std::abs(w - reference) / reference);
+  return best;
+}
+
+}  // namespace
+
+TEST(SolidAssembly, CyclicBarBendingConvergesToTimoshenko) {
+  // The cyclic bar has bending pairs at k = 2πn/L (formulation §2). A 6 cm x 10 cm steel bar, L = 1.6 m:
+  // kr ≈ 0.11 for n = 1, so the Timoshenko corrections are ~1 % and the beam model itself is good to
+  // O((kr)⁴) ~ 1e-4 beyond them (3D vs Timoshenko: Cowper's κ = 10(1+ν)/(12+11ν)).
+  const double w = 0.06, h = 0.1, L = 1.6, area = w * h, nu = kSteel.poisson;
+  const double kappa = 10 * (1 + nu) / (12 + 11 * nu);
+  std::vector<double> errors;
+  for (int layers : {6, 12, 24}) {
+    const rm::RailMesh mesh = rectangle_bar(w, h, 2, 2, L, layers, true);
+    const rmod::FeModel fe = rmod::assemble_rail(mesh, kSteel, rmod::WinklerBed{});
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(dense(fe.K), dense(fe.M),
+                                                                        Eigen::EigenvaluesOnly);
+    const Eigen::VectorXd omega = eig.eigenvalues().head(20).cwiseMax(0.0).cwiseSqrt();
+    double worst = 0.0;
+    for (int n : {1, 2}) {
+      const double k = 2 * pi * n / L;
+      for (double I : {w * h * h * h / 12, h * w * w * w / 12}) {  // vertical, lateral bending
+        const double reference = timoshenko_omega(k, kSteel.young, nu, kSteel.density, area, I, kappa);
+        worst = std::max(worst, nearest_error(omega, reference));
+      }
+    }
+    errors.push_back(worst);
+    std::printf("cyclic bar, %d layers (kh = %.2f for n = 2): worst error vs Timoshenko %.2e\n", layers,
+                4 * pi / layers, worst);
+  }
+  // Quadratic elements along x: the frequency error falls faster than h² (measured: 1.4e-1, 1.6e-2,
+  // 2.8e-3 for 6, 12, 24 layers) down to the floor of the comparison itself, ~1e-3: the 2x2 section's own
+  // discretisation and the difference between 3D elasticity and Timoshenko's κ at kr ≈ 0.2 (n = 2).
+  EXPECT_GT(errors[0] / errors[1], 4.0);
+  EXPECT_GT(errors[1] / errors[2], 4.0);
+  EXPECT_LT(errors[2], 4e-3);
+}
+
+TEST(SolidAssembly, CyclicGIsSkewAndAIsSymmetricPositiveSemidefinite) {
+  const double w = 0.06, h = 0.1, L = 1.2;
+  const rm::RailMesh mesh = rectangle_bar(w, h, 2, 2, L, 8, true);
+  const rmod::FeModel fe = rmod::assemble_rail(mesh, kSteel, rmod::WinklerBed{});
+  // G + Gᵀ is a boundary term (§2), which the cyclic closure removes: round-off only.
+  EXPECT_LT(relative_asymmetry(fe.G, +1.0), 1e-13);
+  EXPECT_LT(relative_asymmetry(fe.A, -1.0), 1e-13);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(dense(fe.A), Eigen::EigenvaluesOnly);
+  EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-12 * eig.eigenvalues().maxCoeff());
+  // Fields constant along x are the null space of both: ∂u/∂x = 0.
+  const Eigen::VectorXd flat = nodal_field(mesh, [](const Eigen::Vector3d& x) {
+    return Eigen::Vector3d(x.y() * x.z(), x.z() * x.z(), 1 + x.y());
+  });
+  EXPECT_LT((fe.A * flat).norm(), 1e-10 * fe.A.norm() * flat.norm());
+  EXPECT_LT((fe.G * flat).norm(), 1e-10 * fe.G.norm() * flat.norm());
+  // Harmonic fields (k = 2π/L): vᵀGu = ρ ∫ v ∂u/∂x dV = −ρ k A L/2 for u = cos kx, v = sin kx, and
+  // uᵀAu = ρ k² A L/2. Quadratic interpolation of cos with kh = 0.79: relative error O((kh)⁴/360) ~ 1e-3.
+  const double k = 2 * pi / L, rhoAL2 = kSteel.density * w * h * L / 2;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::VectorXd u = harmonic(mesh, k, i, false), v = harmonic(mesh, k, i, true);
+    EXPECT_NEAR(v.dot(fe.G * u) / (-k * rhoAL2), 1.0, 5e-3) << "component " << i;
+    EXPECT_NEAR(u.dot(fe.A * u) / (k * k * rhoAL2), 1.0, 5e-3) << "component " << i;
+  }
+}
+
+// ---------------------------------------------------------------- bed
+
+TEST(SolidAssembly, BedTotalsAndConvectiveBedTerm) {
+  const double w = 0.15, h = 0.1, L = 1.2;
+  const rm::RailMesh mesh = rectangle_bar(w, h, 4, 1, L, 8, true);
+  ASSERT_NEAR(mesh.foot_width, w, 1e-15);
+  rmod::WinklerBed bed;  // 43.7 MN/m², 12.6 kN s/m², 10 % / 80 %
+  const rmod::FeModel fe = rmod::assemble_rail(mesh, kSteel, bed);
+  // Uniform translations: 1ᵀ K_w,i 1 = k_i L, 1ᵀ C_w,i 1 = c_i L (per unit length, spread over b_f).
+  const Eigen::MatrixXd r = rigid_modes(mesh);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(r.col(i).dot(fe.Kw * r.col(i)) / (bed.stiffness_per_length()[i] * L), 1.0, 1e-12);
+    EXPECT_NEAR(r.col(i).dot(fe.Cw * r.col(i)) / (bed.damping_per_length()[i] * L), 1.0, 1e-12);
+    EXPECT_LT((fe.Kcw * r.col(i)).norm(), 1e-12 * fe.Kcw.norm());  // a uniform motion has no ∂/∂x
+  }
+  // K_cw = −∫ Nᵀ diag(c)/b_f ∂N/∂x dΓ: skew on the cyclic bed (no end faces) and, for u = cos kx,
+  // v = sin kx in direction i, vᵀ K_cw u = c_i k L/2 (interpolation error as for G above).
+  EXPECT_LT(relative_asymmetry(fe.Kcw, +1.0), 1e-13);
+  const double k = 2 * pi / L;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::VectorXd u = harmonic(mesh, k, i, false), v = harmonic(mesh, k, i, true);
+    EXPECT_NEAR(v.dot(fe.Kcw * u) / (bed.damping_per_length()[i] * k * L / 2), 1.0, 5e-3)
+        << "component " << i;
+    // Face G analogue: for fields of x alone the hexahedra and the bed faces interpolate alike (the
+    // quadratic in x through the three stations), so the face's tangential ∂/∂x and the volume's give
+    // vᵀK_cw u / c_i = −(b_f/b_f) ∫ v u_x dx = −vᵀG u / (ρ w h) to round-off.
+    const double bed_form = v.dot(fe.Kcw * u) / bed.damping_per_length()[i];
+    EXPECT_NEAR(bed_form, -v.dot(fe.G * u) / (kSteel.density * w * h), 1e-12 * std::abs(bed_form));
+  }
+  // The bed acts on the foot-bottom nodes only: no entry off z = 0.
+  for (Eigen::Index col = 0; col < fe.Kw.outerSize(); ++col)
+    for (rmod::SparseMatrix::InnerIterator it(fe.Kw, col); it; ++it)
+      if (it.value() != 0.0) {
+        ASSERT_NEAR(mesh.nodes(it.row() / 3, 2), 0.0, 1e-15);
+      }
+}
+
+// ---------------------------------------------------------------- UIC60, coarse
+
+TEST(SolidAssembly, Uic60MassIsRhoAL) {
+  const rm::Profile profile =
+      rm::load_profile(std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/uic60.toml");
+  rm::SectionMeshOptions options;
+  options.size = 0.025;
+  const rm::SectionMesh section = rm::mesh_section(profile, options);
+  const rm::RailMesh mesh = rm::extrude(section, Eigen::VectorXd::LinSpaced(5, -1.0, 1.0), true);
+  const rmod::FeModel fe = rmod::assemble_rail(mesh, kSteel, rmod::WinklerBed{});
+  const double area = rm::section_properties(section).area;
+  const Eigen::VectorXd ones_z =
+      nodal_field(mesh, [](const Eigen::Vector3d&) { return Eigen::Vector3d(0, 0, 1); });
+  // The mesh's area (its own quadrature), exact for the straight extrusion: round-off.
+  EXPECT_NEAR(ones_z.dot(fe.M * ones_z) / (kSteel.density * area * 2.0), 1.0, 1e-12);
+  EXPECT_NEAR(ones_z.dot(fe.Kw * ones_z) / (43.7e6 * 2.0), 1.0, 1e-12);
+  EXPECT_LT(relative_asymmetry(fe.G, +1.0), 1e-13);
+  EXPECT_EQ(fe.contact_dofs.size(), 3);
+  EXPECT_EQ(fe.contact_dofs[2], 3 * mesh.contact_node + 2);
+  EXPECT_EQ(fe.model, rmod::kRail3dModel);
+}
+
+// ---------------------------------------------------------------- the stage tool on a rail mesh
+
+namespace {
+
+// Exit status of `railmodal-<tool> --quiet <arguments>` (stderr to `log`).
+int run_tool(const std::string& tool, const std::string& arguments, const std::string& log) {
+  const std::string command =
+      std::string(RAILMODAL_BIN_DIR) + "/railmodal-" + tool + " --quiet " + arguments + " 2> " + log;
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST(SolidAssembly, AssembleToolDispatchesOnTheRailMeshSchema) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("railmodal-solid-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string mesh = (dir / "rail.mesh.h5").string(), fe_path = (dir / "rail.fe.h5").string(),
+                    log = (dir / "stderr.txt").string();
+  ASSERT_EQ(run_tool("mesh-rail",
+                     "-p " + std::string(RAILMODAL_SOURCE_DIR) +
+                         "/mesher/profiles/uic60.toml --section-size 0.025 --length 2 --h0 0.1 "
+                         "--graded-fraction 0 --h-outer 0.5 -o " +
+                         mesh,
+                     log),
+            0);
+  ASSERT_EQ(run_tool("assemble",
+                     "--mesh " + mesh + " --poisson 0.28 --bed-lateral-fraction 0.5 -o " + fe_path, log),
+            0);
+  const rmod::FeModel fe = rmod::read_fe_model(fe_path);
+  const rm::RailMesh rail = rm::read_rail_mesh(mesh);
+  EXPECT_EQ(fe.model, rmod::kRail3dModel);
+  EXPECT_EQ(fe.dof_count(), rail.dof_count());
+  EXPECT_EQ(fe.contact_dofs[0], 3 * rail.contact_node);
+  // The artifact is the library's assembly with the options given (ν = 0.28, lateral bed 50 %).
+  rmod::SolidMaterial material;
+  material.poisson = 0.28;
+  rmod::WinklerBed bed;
+  bed.lateral_fraction = 0.5;
+  const rmod::FeModel direct = rmod::assemble_rail(rail, material, bed);
+  EXPECT_EQ((fe.K - direct.K).norm(), 0.0);
+  EXPECT_EQ((fe.Kw - direct.Kw).norm(), 0.0);
+  const railmodal::io::ArtifactReader reader(fe_path, rmod::kFeSchema, 1, 1);
+  EXPECT_EQ(reader.numeric_attribute("", "poisson").value_or(0), 0.28);
+  EXPECT_EQ(reader.numeric_attribute("", "bed_stiffness_y").value_or(0), 0.5 * 43.7e6);
+  // Not a mesh: the error names the file and the schemas accepted.
+  EXPECT_NE(run_tool("assemble", "--mesh " + fe_path + " -o " + (dir / "x.fe.h5").string(), log), 0);
+  std::ifstream in(log);
+  const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message.find("railmodal.rail_mesh"), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.fe.h5"));
+  std::filesystem::remove_all(dir);
+}
