@@ -1,9 +1,13 @@
-// railmodal.rail_mesh artifacts (docs/artifacts.md) and gmsh .msh export of the rail mesh.
+// railmodal.rail_mesh artifacts (docs/artifacts.md) and the mesh for viewers: gmsh .msh, VTK .vtu.
 #include "mesher/rail_mesh_io.hpp"
 
 #include <gmsh.h>
 #include <unistd.h>
 
+#include <array>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -154,73 +158,195 @@ RailMesh read_rail_mesh(const std::filesystem::path& path) {
   return m;
 }
 
-void write_rail_msh(const RailMesh& m, const std::filesystem::path& path) {
-  // Node tags: 1 + index; a cyclic mesh's seam gets a second copy at +L/2 (tags after the last node).
-  const std::size_t n = static_cast<std::size_t>(m.node_count());
-  std::vector<std::size_t> seam_copy(n, 0);
-  std::vector<std::size_t> node_tags;
-  std::vector<double> coords;
-  for (std::size_t i = 0; i < n; ++i) {
-    node_tags.push_back(i + 1);
-    for (int c = 0; c < 3; ++c) coords.push_back(m.nodes(static_cast<Eigen::Index>(i), c));
-  }
-  if (m.cyclic) {
-    for (Eigen::Index k = 0; k < m.first_section.size(); ++k) {
-      const int i = m.first_section[k];
-      seam_copy[i] = node_tags.size() + 1;
-      node_tags.push_back(seam_copy[i]);
-      coords.insert(coords.end(), {m.nodes(i, 0) + m.length, m.nodes(i, 1), m.nodes(i, 2)});
-    }
+DrawnRailMesh drawn_mesh(const RailMesh& m) {
+  const Eigen::Index n = m.node_count(), copies = m.cyclic ? m.first_section.size() : 0;
+  DrawnRailMesh d;
+  d.nodes.resize(n + copies, 3);
+  d.nodes.topRows(n) = m.nodes;
+  d.source.resize(n + copies);
+  d.source.head(n).setLinSpaced(n, 0, static_cast<int>(n) - 1);
+  Eigen::VectorXi copy_of = Eigen::VectorXi::Constant(n, -1);
+  for (Eigen::Index k = 0; k < copies; ++k) {
+    const int i = m.first_section[k];
+    d.nodes.row(n + k) = m.nodes.row(i) + Eigen::RowVector3d(m.length, 0.0, 0.0);
+    d.source[n + k] = i;
+    copy_of[i] = static_cast<int>(n + k);
   }
   // The closing layer's end faces use the copies.
-  auto tag = [&](Eigen::Index element, int node) {
+  auto drawn = [&](Eigen::Index element, int node) {
     const bool closing = m.cyclic && m.element_layer[element] == m.layer_count() - 1;
-    return closing && seam_copy[node] ? seam_copy[node] : static_cast<std::size_t>(node) + 1;
+    return closing && copy_of[node] >= 0 ? copy_of[node] : node;
   };
-  std::vector<std::size_t> hex_tags, hex_nodes, face_tags, face_nodes;
-  for (Eigen::Index e = 0; e < m.element_count(); ++e) {
-    hex_tags.push_back(static_cast<std::size_t>(e) + 1);
-    for (int a = 0; a < 20; ++a) hex_nodes.push_back(tag(e, m.elements(e, a)));
-  }
-  for (Eigen::Index f = 0; f < m.foot_faces.rows(); ++f) {
-    face_tags.push_back(static_cast<std::size_t>(m.element_count() + f) + 1);
-    for (int a = 0; a < 8; ++a) face_nodes.push_back(tag(m.foot_face_elements[f], m.foot_faces(f, a)));
-  }
+  d.elements.resize(m.element_count(), 20);
+  for (Eigen::Index e = 0; e < m.element_count(); ++e)
+    for (int a = 0; a < 20; ++a) d.elements(e, a) = drawn(e, m.elements(e, a));
+  d.foot_faces.resize(m.foot_faces.rows(), 8);
+  for (Eigen::Index f = 0; f < m.foot_faces.rows(); ++f)
+    for (int a = 0; a < 8; ++a) d.foot_faces(f, a) = drawn(m.foot_face_elements[f], m.foot_faces(f, a));
+  return d;
+}
 
-  GmshSession session;
-  gmsh::model::add("railmodal_rail");
-  // A hidden temporary beside the destination; gmsh picks the format from the .msh extension.
+namespace {
+
+// gmsh tags of a table of drawn nodes, row by row: 1 + node.
+template <class Table>
+std::vector<std::size_t> node_tags_of(const Table& table) {
+  std::vector<std::size_t> tags(static_cast<std::size_t>(table.size()));
+  for (std::size_t k = 0; k < tags.size(); ++k) tags[k] = static_cast<std::size_t>(table.data()[k]) + 1;
+  return tags;
+}
+
+std::vector<std::size_t> consecutive_tags(std::size_t first, std::size_t count) {
+  std::vector<std::size_t> tags(count);
+  for (std::size_t k = 0; k < count; ++k) tags[k] = first + k;
+  return tags;
+}
+
+// Field k at the drawn nodes, node by node (x, y, z).
+std::vector<double> drawn_values(const DrawnRailMesh& d, const NodalVectorFields& fields, Eigen::Index k) {
+  std::vector<double> v(static_cast<std::size_t>(d.nodes.size()));
+  for (Eigen::Index i = 0; i < d.nodes.rows(); ++i)
+    for (int c = 0; c < 3; ++c)
+      v[static_cast<std::size_t>(3 * i + c)] = fields.values(3 * d.source[i] + c, k);
+  return v;
+}
+
+void require_fields_of(const RailMesh& m, const NodalVectorFields& fields, Eigen::Index labels,
+                       const char* writer) {
+  if (fields.values.cols() > 0 && (fields.values.rows() != m.dof_count() || labels != fields.values.cols()))
+    throw std::invalid_argument(std::string(writer) +
+                                ": the fields do not match the mesh's DOFs or their labels");
+}
+
+// Writes `path` through a hidden temporary beside it that keeps the extension (gmsh picks the format by
+// it), renamed into place once `write` has filled it; the temporary is removed on failure.
+template <class Write>
+void write_atomically(const std::filesystem::path& path, Write write) {
   std::string tmp_name = path.stem().string();
   tmp_name.insert(0, 1, '.');
-  tmp_name.append(".tmp-").append(std::to_string(getpid())).append(".msh");
+  tmp_name.append(".tmp-").append(std::to_string(getpid())).append(path.extension().string());
   const std::filesystem::path tmp = path.parent_path() / tmp_name;
   try {
-    const int volume = gmsh::model::addDiscreteEntity(3);
-    const int surface = gmsh::model::addDiscreteEntity(2);
-    const int point = gmsh::model::addDiscreteEntity(0);
-    gmsh::model::mesh::addNodes(3, volume, node_tags, coords);
-    gmsh::model::mesh::addElementsByType(volume, kGmshHex20, hex_tags, hex_nodes);
-    gmsh::model::mesh::addElementsByType(surface, kGmshQuad8, face_tags, face_nodes);
-    gmsh::model::mesh::addElementsByType(point, kGmshPoint, {face_tags.size() + hex_tags.size() + 1},
-                                         {static_cast<std::size_t>(m.contact_node) + 1});
-    gmsh::model::setPhysicalName(3, gmsh::model::addPhysicalGroup(3, {volume}), "rail");
-    gmsh::model::setPhysicalName(2, gmsh::model::addPhysicalGroup(2, {surface}), "foot_bottom");
-    gmsh::model::setPhysicalName(0, gmsh::model::addPhysicalGroup(0, {point}), "contact");
-    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
-    gmsh::option::setNumber("Mesh.Binary", 0);
-    gmsh::write(tmp.string());
+    write(tmp);
   } catch (...) {
-    gmsh::model::remove();
     std::filesystem::remove(tmp);
-    throw NumericalError(path.string() + ": gmsh could not write the mesh");
+    throw;
   }
-  gmsh::model::remove();
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp);
     throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
   }
+}
+
+// Adds the drawn mesh to the current gmsh model: nodes, elements, physical groups.
+void add_drawn_mesh(const RailMesh& m, const DrawnRailMesh& d) {
+  const std::size_t hexes = static_cast<std::size_t>(d.elements.rows());
+  const std::size_t faces = static_cast<std::size_t>(d.foot_faces.rows());
+  const int volume = gmsh::model::addDiscreteEntity(3);
+  const int surface = gmsh::model::addDiscreteEntity(2);
+  const int point = gmsh::model::addDiscreteEntity(0);
+  gmsh::model::mesh::addNodes(3, volume, consecutive_tags(1, static_cast<std::size_t>(d.nodes.rows())),
+                              std::vector<double>(d.nodes.data(), d.nodes.data() + d.nodes.size()));
+  gmsh::model::mesh::addElementsByType(volume, kGmshHex20, consecutive_tags(1, hexes),
+                                       node_tags_of(d.elements));
+  gmsh::model::mesh::addElementsByType(surface, kGmshQuad8, consecutive_tags(hexes + 1, faces),
+                                       node_tags_of(d.foot_faces));
+  gmsh::model::mesh::addElementsByType(point, kGmshPoint, {hexes + faces + 1},
+                                       {static_cast<std::size_t>(m.contact_node) + 1});
+  gmsh::model::setPhysicalName(3, gmsh::model::addPhysicalGroup(3, {volume}), "rail");
+  gmsh::model::setPhysicalName(2, gmsh::model::addPhysicalGroup(2, {surface}), "foot_bottom");
+  gmsh::model::setPhysicalName(0, gmsh::model::addPhysicalGroup(0, {point}), "contact");
+}
+
+// Appends the fields to `file` as $NodeData blocks of one view, field k its step k (gmsh merges blocks of
+// one name into the steps of one view, so its time slider steps through the fields).
+void append_node_data(const std::string& model, const DrawnRailMesh& d, const NodalVectorFields& fields,
+                      const std::string& file) {
+  const std::vector<std::size_t> tags = consecutive_tags(1, static_cast<std::size_t>(d.nodes.rows()));
+  const int view = gmsh::view::add(fields.view_name);
+  for (Eigen::Index k = 0; k < fields.values.cols(); ++k)
+    gmsh::view::addHomogeneousModelData(view, static_cast<int>(k), model, "NodeData", tags,
+                                        drawn_values(d, fields, k), fields.times[k], 3);
+  // Only the data (the mesh is in the file already), interpolated by the elements' own shape functions.
+  gmsh::option::setNumber("PostProcessing.SaveMesh", 0);
+  gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", 0);
+  gmsh::view::write(view, file, true);
+  gmsh::view::remove(view);
+}
+
+// VTK_QUADRATIC_HEXAHEDRON node a is gmsh type 17 node kVtkFromGmsh[a]: the same corners, then VTK's
+// mid-edge nodes on the edges 0–1, 1–2, 2–3, 3–0, 4–5, 5–6, 6–7, 7–4, 0–4, 1–5, 2–6, 3–7.
+constexpr int kVtkQuadraticHexahedron = 25;
+constexpr std::array<int, 20> kVtkFromGmsh = {0,  1, 2,  3,  4,  5,  6,  7,  8,  11,
+                                              13, 9, 16, 18, 19, 17, 10, 12, 14, 15};
+
+template <class Values>
+void write_data_array(std::ostream& out, const std::string& attributes, const Values& values,
+                      std::size_t per_line) {
+  out << "<DataArray " << attributes << " format=\"ascii\">\n";
+  for (std::size_t k = 0; k < values.size(); ++k) out << values[k] << ((k + 1) % per_line ? ' ' : '\n');
+  out << "</DataArray>\n";
+}
+
+void write_vtu_file(const DrawnRailMesh& d, const NodalVectorFields& fields,
+                    const std::filesystem::path& file) {
+  std::ofstream out(file);
+  out.precision(std::numeric_limits<double>::max_digits10);  // the doubles read back exactly
+  const Eigen::Index cells = d.elements.rows();
+  std::vector<long long> connectivity, offsets;
+  for (Eigen::Index e = 0; e < cells; ++e) {
+    for (int a = 0; a < 20; ++a) connectivity.push_back(d.elements(e, kVtkFromGmsh[a]));
+    offsets.push_back(20 * (e + 1));
+  }
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+         "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
+      << d.nodes.rows() << "\" NumberOfCells=\"" << cells << "\">\n<PointData"
+      << (fields.names.empty() ? "" : " Vectors=\"" + fields.names.front() + "\"") << ">\n";
+  for (Eigen::Index k = 0; k < fields.values.cols(); ++k)
+    write_data_array(out, "type=\"Float64\" Name=\"" + fields.names[k] + "\" NumberOfComponents=\"3\"",
+                     drawn_values(d, fields, k), 3);
+  out << "</PointData>\n<Points>\n";
+  write_data_array(out, "type=\"Float64\" NumberOfComponents=\"3\"",
+                   std::vector<double>(d.nodes.data(), d.nodes.data() + d.nodes.size()), 3);
+  out << "</Points>\n<Cells>\n";
+  write_data_array(out, "type=\"Int64\" Name=\"connectivity\"", connectivity, 20);
+  write_data_array(out, "type=\"Int64\" Name=\"offsets\"", offsets, 10);
+  write_data_array(out, "type=\"UInt8\" Name=\"types\"",
+                   std::vector<int>(static_cast<std::size_t>(cells), kVtkQuadraticHexahedron), 10);
+  out << "</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  out.close();
+  if (!out) throw InputError(file.string() + ": cannot write");
+}
+
+}  // namespace
+
+void write_rail_msh(const RailMesh& m, const std::filesystem::path& path, const NodalVectorFields& fields) {
+  require_fields_of(m, fields, fields.times.size(), "write_rail_msh");
+  const DrawnRailMesh drawn = drawn_mesh(m);
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    const std::string model = "railmodal_rail";
+    GmshSession session;
+    gmsh::model::add(model);
+    try {
+      add_drawn_mesh(m, drawn);
+      gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+      gmsh::option::setNumber("Mesh.Binary", 0);
+      gmsh::write(tmp.string());
+      if (fields.values.cols() > 0) append_node_data(model, drawn, fields, tmp.string());
+    } catch (...) {
+      gmsh::model::remove();
+      throw NumericalError(path.string() + ": gmsh could not write the mesh");
+    }
+    gmsh::model::remove();
+  });
+}
+
+void write_rail_vtu(const RailMesh& m, const std::filesystem::path& path, const NodalVectorFields& fields) {
+  require_fields_of(m, fields, static_cast<Eigen::Index>(fields.names.size()), "write_rail_vtu");
+  const DrawnRailMesh drawn = drawn_mesh(m);
+  write_atomically(path, [&](const std::filesystem::path& tmp) { write_vtu_file(drawn, fields, tmp); });
 }
 
 }  // namespace railmodal::mesher

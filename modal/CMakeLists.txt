@@ -5,18 +5,22 @@ add_library(railmodal_modal
   eigensolver.cpp
   slicing_eigensolver.cpp
   fe_model.cpp
+  mode_export.cpp
   moving_load_closed_form.cpp
   reduced_model.cpp
+  shifted_pencil.cpp
   solid_assembly.cpp
   solid_element.cpp
   static_correction.cpp
+  timoshenko_foundation.cpp
 )
 target_include_directories(railmodal_modal PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railmodal_modal PUBLIC railmodal_common railmodal_mesher
-  PRIVATE railmodal::suitesparse railmodal::arpack OpenMP::OpenMP_CXX)
+  PRIVATE railmodal::suitesparse railmodal::mumps railmodal::arpack OpenMP::OpenMP_CXX)
 
 # Stage tools: mesh -> FE matrices -> base modes / reduced model -> static correction; closed-form reference.
-foreach(tool railmodal-assemble railmodal-eigs railmodal-static railmodal-beam-analytic)
+foreach(tool railmodal-assemble railmodal-eigs railmodal-static railmodal-beam-analytic
+    railmodal-export-modes)
   add_executable(${tool} tools/${tool}.cpp)
   target_link_libraries(${tool} PRIVATE railmodal_modal)
 endforeach()

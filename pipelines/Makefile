@@ -3,6 +3,7 @@
 #   make -C pipelines beam1d                 # 1D moving-element rail, the three solutions, figure + summary
 #   make -C pipelines beam1d BUILD_DIR=... OUT=...
 #   make -C pipelines rail-mesh [CASE=quick|paper] [PROFILE=<rail profile file>]   # 3D rail mesh + .msh
+#   make -C pipelines rail [CASE=quick|paper] [PROFILE=<rail profile file>]  # + FE, modes, static, summary
 # A stage also re-runs when its arguments change: each stage's arguments are kept in a .args file that
 # is rewritten only when they differ.
 
@@ -13,7 +14,7 @@ BIN       := $(abspath $(BUILD_DIR))/bin
 PYTHON    ?= /usr/bin/python3
 PIPE      := $(ROOT)/pipelines
 
-.PHONY: all beam1d rail-mesh clean
+.PHONY: all beam1d rail-mesh rail clean
 all: beam1d
 
 # $(call args_file,path,arguments): path of a file holding `arguments`, rewritten only when they change.
@@ -90,6 +91,22 @@ $(RAIL)/rail.mesh.h5: $(BIN)/railmodal-mesh-rail $(PROFILE) \
 	$< -p $(PROFILE) $(RAIL_MESH_ARGS) --overwrite --quiet -o $@
 # No recipe of its own, so `make -q rail-mesh` tells whether anything is stale.
 rail-mesh: $(RAIL)/rail.mesh.h5
+
+# The modal stage of the same rail: FE matrices, base modes and reduced model, static correction at V
+# (arguments composed in cases/rail-mesh.mk from the preset's variables).
+$(RAIL)/rail.fe.h5: $(BIN)/railmodal-assemble $(RAIL)/rail.mesh.h5 \
+                    $(call args_file,$(RAIL)/args/fe,$(RAIL_FE_ARGS))
+	$< --mesh $(RAIL)/rail.mesh.h5 $(RAIL_FE_ARGS) --overwrite --quiet -o $@
+$(RAIL)/rail.modes.h5: $(BIN)/railmodal-eigs $(RAIL)/rail.fe.h5 \
+                       $(call args_file,$(RAIL)/args/eigs,$(RAIL_EIGS_ARGS))
+	$< --fe $(RAIL)/rail.fe.h5 $(RAIL_EIGS_ARGS) --overwrite -o $@  # progress per slice on the terminal
+$(RAIL)/rail.static.h5: $(BIN)/railmodal-static $(RAIL)/rail.fe.h5 $(RAIL)/rail.modes.h5 \
+                        $(call args_file,$(RAIL)/args/static,$(RAIL_STATIC_ARGS))
+	$< --fe $(RAIL)/rail.fe.h5 --modes-file $(RAIL)/rail.modes.h5 $(RAIL_STATIC_ARGS) --overwrite --quiet -o $@
+$(RAIL)/summary.json: $(PIPE)/plot/rail_summary.py $(RAIL)/rail.modes.h5 $(RAIL)/rail.static.h5
+	$(PYTHON) $< --dir $(RAIL) -o $@
+# No recipe of its own, so `make -q rail` tells whether anything is stale.
+rail: $(RAIL)/summary.json
 
 clean:
 	rm -rf $(abspath $(OUT))

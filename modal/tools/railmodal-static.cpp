@@ -2,15 +2,17 @@
 //
 // Sample runs:
 //   railmodal-static --fe beam.fe.h5 --modes-file beam.modes.h5 --modes 50 --speed 83.333 -o beam.static.h5
+//   railmodal-static --fe rail.fe.h5 --modes-file rail.modes.h5 --modes 200 --speed 83.333 -o rail.static.h5
 //
 // Description: the residual flexibility of formulation §5 (docs/formulation.md
 // eq. 5.1) for the first m stored modes at speed V,
 //     R = K_eq⁻¹ B − Φ K̃⁻¹ Φᵀ B,   K_eq = K + Kw − V² A + V Kcw,
-// with B the unit loads at the contact DOFs: the quasi-static response of the
-// discarded modes. K_eq (non-symmetric) is factorised once by UMFPACK. The
-// identity "modal + correction = physical static solution at the loaded DOFs"
-// (eq. 5.2) is checked and its relative error stored. The modes must have been
-// computed from this FE artifact (its SHA-256 among their inputs). Writes
+// with B the unit loads at the contact DOFs (w of the beam's contact node; x,
+// y, z of the 3D rail's): the quasi-static response of the discarded modes.
+// K_eq (non-symmetric) is factorised once by UMFPACK. The identity "modal +
+// correction = physical static solution at the loaded DOFs" (eq. 5.2) is
+// checked and its relative error stored. The modes must have been computed
+// from this FE artifact (its SHA-256 among their inputs). Writes
 // railmodal.static (docs/artifacts.md).
 #include <string>
 
@@ -19,6 +21,17 @@
 #include "modal/fe_model.hpp"
 #include "modal/reduced_model.hpp"
 #include "modal/static_correction.hpp"
+
+namespace {
+
+// The diagonal of a loaded-DOF matrix, "a, b, c": one entry per loaded DOF.
+std::string diagonal(const Eigen::MatrixXd& m) {
+  std::string text;
+  for (Eigen::Index i = 0; i < m.rows(); ++i) text += railmodal::log::cat(i > 0 ? ", " : "", m(i, i));
+  return text;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   railmodal::StageTool tool("static", "Static modal correction (residual flexibility) at one speed.");
@@ -56,9 +69,10 @@ int main(int argc, char** argv) {
                                     railmodal::modal::kStaticSchemaVersion, {fe_path, modes_path});
     railmodal::modal::write_static_correction(correction, out);
     out.commit();
-    railmodal::log::info("wrote ", out_path, ": ", modes, " modes at ", speed,
-                         " m/s, R_cc = ", correction.contact(0, 0),
-                         " m/N of K_eq^-1 = ", correction.full_contact(0, 0), " m/N; identity error ",
-                         correction.identity_error);
+    railmodal::log::info("wrote ", out_path, ": ", modes, " modes at ", speed, " m/s, diagonal of R_cc ",
+                         diagonal(correction.contact), " m/N of (K_eq^-1)_cc ",
+                         diagonal(correction.full_contact), " m/N; identity error ",
+                         correction.identity_error, ", static solve residual ",
+                         correction.static_solve_residual);
   });
 }

@@ -11,3 +11,6 @@ include $(ROOT)/pipelines/cases/rail-mesh.mk
 # Target edge length of the section quadrilaterals (m); element length over the uniform outer part (m).
 RAIL_SECTION_SIZE := 0.02
 RAIL_H_OUTER := 0.55
+# Modes computed and stored (DATA.md §1: up to about 8.5 kHz), and those the static correction is for.
+RAIL_STORED_MODES := 2000
+RAIL_REDUCED_MODES := 2000

@@ -7,3 +7,6 @@ include $(ROOT)/pipelines/cases/rail-mesh.mk
 # Target edge length of the section quadrilaterals (m); element length over the uniform outer part (m).
 RAIL_SECTION_SIZE := 0.025
 RAIL_H_OUTER := 2.1
+# Modes computed and stored, and those the static correction is for.
+RAIL_STORED_MODES := 200
+RAIL_REDUCED_MODES := 200

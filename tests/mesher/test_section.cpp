@@ -1,9 +1,11 @@
-// Section meshes and section properties: closed forms for a rectangle, a circle and a rotated rectangle,
+// Section meshes and section properties: closed forms for a rectangle, a circle and a rotated rectangle
+// (their shear coefficients from the exact flexure solutions, a channel's shear centre),
 // the UIC60 figures of DATA.md §2, and the mesh's own invariants (all quadrilaterals, positive Jacobians,
 // nodes on the outline, symmetry, contact node, foot bottom, refinement).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
 
@@ -53,11 +55,43 @@ rm::Profile rotated_rectangle(double b, double h, double angle, double c) {
   return rm::parse_profile(t.str(), "rotated rectangle");
 }
 
+// p turned by `angle` (counter-clockwise in (y, z)) about `centre`.
+rm::Point2 rotated(const rm::Point2& p, double angle, const rm::Point2& centre) {
+  return centre + Eigen::Rotation2Dd(angle) * (p - centre);
+}
+
 // Saint-Venant torsion constant of an a x b rectangle (a >= b), series solution (Timoshenko & Goodier).
 double rectangle_torsion(double a, double b) {
   double sum = 0.0;
   for (int n = 1; n < 200; n += 2) sum += std::tanh(n * pi * a / (2 * b)) / std::pow(n, 5);
   return a * b * b * b / 3.0 * (1.0 - 192.0 / std::pow(pi, 5) * (b / a) * sum);
+}
+
+// Energy shear coefficient of a rectangle of width b across and depth d along the shear force, from the
+// Saint-Venant flexure solution (series in docs/mesher.md, "Shear coefficients and shear centre"), r = b/d:
+//   κ = 5(1+ν)² / [6(1+ν)² + ν² r⁴ (1 − (90 r/π⁵) Σ_m tanh(mπ/r)/m⁵)].
+double rectangle_kappa(double b, double d, double nu) {
+  const double r = b / d;
+  double sum = 0.0;
+  for (int m = 1; m < 200; ++m) sum += std::tanh(m * pi / r) / std::pow(m, 5);
+  return 5 * (1 + nu) * (1 + nu) /
+         (6 * (1 + nu) * (1 + nu) + nu * nu * std::pow(r, 4) * (1 - 90 * r / std::pow(pi, 5) * sum));
+}
+
+// Channel of height h, flange width b and wall thickness t, web on the left (y from −b/2 to −b/2 + t), the
+// flanges reaching y = b/2, foot at z = 0; turned by `angle` about (0, h/2) (symmetry none, a point list).
+rm::Profile channel(double b, double h, double t, double angle) {
+  std::ostringstream text;
+  text.precision(17);
+  text << kHeader << "symmetry = \"none\"\npoints = [";
+  const double corners[8][2] = {{-b / 2, 0},        {b / 2, 0},     {b / 2, t}, {t - b / 2, t},
+                                {t - b / 2, h - t}, {b / 2, h - t}, {b / 2, h}, {-b / 2, h}};
+  for (const auto& p : corners) {
+    const rm::Point2 q = rotated(rm::Point2(p[0], p[1]), angle, rm::Point2(0, h / 2));
+    text << "[" << q.x() << ", " << q.y() << "], ";
+  }
+  text << "]\n";
+  return rm::parse_profile(text.str(), "channel");
 }
 
 rm::SectionMesh mesh(const rm::Profile& p, double size) {
@@ -147,6 +181,62 @@ TEST(SectionProperties, RotatedRectangleProductOfInertia) {
   EXPECT_NEAR(s.torsion_constant, rectangle_torsion(b, h), 3e-4 * rectangle_torsion(b, h));
 }
 
+TEST(SectionProperties, RectangleShearCoefficientsAgainstTheFlexureSeries) {
+  // 60 x 20 mm: ν = 0 gives the parabolic shear stress and κ = 5/6 both ways; ν = 0.3 adds the
+  // anticlastic (Poisson) shear, strong across the wide side: κ_y = 0.6939 (r = 3), κ_z = 0.8333.
+  const double b = 0.06, h = 0.02;
+  const rm::SectionMesh m = mesh(rectangle(b, h), 0.004);
+  for (double nu : {0.0, 0.3}) {
+    const rm::SectionProperties s = rm::section_properties(m, nu);
+    std::printf("rectangle, nu = %.1f: kappa_y %.6f (series %.6f), kappa_z %.6f (series %.6f)\n", nu,
+                s.kappa_y, rectangle_kappa(b, h, nu), s.kappa_z, rectangle_kappa(h, b, nu));
+    EXPECT_EQ(s.poisson, nu);
+    EXPECT_NEAR(s.kappa_y, rectangle_kappa(b, h, nu), 1e-4);
+    EXPECT_NEAR(s.kappa_z, rectangle_kappa(h, b, nu), 1e-4);
+    // Doubly symmetric: the shear centre is the centroid, on the mesh's mirror axis y = 0 to round-off,
+    // at z_c to the discretisation error of a mesh that is not mirrored about z = z_c (measured 2e-8 m).
+    EXPECT_NEAR(s.shear_centre.x(), 0.0, 1e-12);
+    EXPECT_NEAR(s.shear_centre.y(), s.centroid.y(), 1e-5 * h);
+  }
+  EXPECT_THROW(rm::section_properties(m, 0.5), railmodal::InputError);  // ν outside (−1, ½)
+}
+
+TEST(SectionProperties, CircleShearCoefficient) {
+  // The flexure solution of the circular cantilever (Timoshenko & Goodier) in κ = V²/(A ∫τ² dA):
+  // κ = 6(1+ν)²/(7 + 14ν + 8ν²), 0.8507 at ν = 0.3 (Cowper's, from another definition: 0.8864).
+  const double r = 0.02, nu = 0.3;
+  const rm::SectionProperties s = rm::section_properties(mesh(circle(r), 0.005), nu);
+  const double exact = 6 * (1 + nu) * (1 + nu) / (7 + 14 * nu + 8 * nu * nu);
+  std::printf("circle: kappa_y %.6f, kappa_z %.6f (exact %.6f)\n", s.kappa_y, s.kappa_z, exact);
+  EXPECT_NEAR(s.kappa_y, exact, 1e-4);
+  EXPECT_NEAR(s.kappa_z, exact, 1e-4);
+  EXPECT_NEAR((s.shear_centre - s.centroid).norm(), 0.0, 1e-4 * r);
+}
+
+TEST(SectionProperties, ChannelShearCentre) {
+  // 50 x 100 mm channel, 4 mm walls: thin-walled theory puts the shear centre on the symmetry axis at
+  // e = 3 b_f² / (6 b_f + h_w) = 18.0 mm outside the web's centre line (b_f, h_w on the centre lines).
+  const double b = 0.05, h = 0.1, t = 0.004;
+  const double b_f = b - t / 2, h_w = h - t, e = 3 * b_f * b_f / (6 * b_f + h_w);
+  const rm::SectionProperties s = rm::section_properties(mesh(channel(b, h, t, 0.0), 0.002));
+  const double y_web = -b / 2 + t / 2;
+  std::printf("channel: y_s %.3f mm (thin-walled %.3f), z_s %.4f mm, z_c %.4f mm\n", 1e3 * s.shear_centre.x(),
+              1e3 * (y_web - e), 1e3 * s.shear_centre.y(), 1e3 * s.centroid.y());
+  // Symmetry about z = h/2, to the discretisation error of a mesh not mirrored about it (measured 4e-7 m).
+  EXPECT_NEAR(s.shear_centre.y(), h / 2, 1e-5 * h);
+  // The solid section differs from thin-walled theory by O(t/b) in the corners (measured 0.7 % of e).
+  EXPECT_NEAR(s.shear_centre.x(), y_web - e, 0.03 * e);
+  // Turned by 30°: I_yz ≠ 0, and the shear centre is a point of the section, so it turns with it (the
+  // two meshes differ, so to their discretisation error: measured 6e-7 m).
+  const double angle = pi / 6;
+  const rm::SectionProperties turned = rm::section_properties(mesh(channel(b, h, t, angle), 0.002));
+  EXPECT_GT(std::abs(turned.I_yz), 0.1 * turned.I_zz);
+  const rm::Point2 expected = rotated(s.shear_centre, angle, rm::Point2(0, h / 2));
+  std::printf("channel turned by 30 deg: shear centre off the turned one by %.2e m\n",
+              (turned.shear_centre - expected).norm());
+  EXPECT_NEAR((turned.shear_centre - expected).norm(), 0.0, 1e-3 * e);
+}
+
 TEST(SectionProperties, Uic60AgainstPublishedValues) {
   const rm::Profile p = rm::load_profile(std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/uic60.toml");
   const rm::SectionMesh m = mesh(p, 0.005);
@@ -164,6 +254,13 @@ TEST(SectionProperties, Uic60AgainstPublishedValues) {
   // The mesh encloses the exact outline's area (Green's theorem on the segments) to the geometric error
   // of quadratic edges and the few straightened ones: 0.01 %.
   EXPECT_NEAR(s.area, p.area(), 1e-4 * p.area());
+  std::printf("UIC60 (5 mm): kappa_y %.4f, kappa_z %.4f, shear centre (%.2e, %.2f) mm, centroid %.2f mm\n",
+              s.kappa_y, s.kappa_z, 1e3 * s.shear_centre.x(), 1e3 * s.shear_centre.y(), 1e3 * s.centroid.y());
+  // Mirror-symmetric: the shear centre on the axis y = 0 (round-off), and below the centroid, towards the
+  // wide foot (whose lateral second moment exceeds the head's).
+  EXPECT_NEAR(s.shear_centre.x(), 0.0, 1e-9);
+  EXPECT_LT(s.shear_centre.y(), s.centroid.y());
+  EXPECT_GT(s.shear_centre.y(), 0.0);
 }
 
 TEST(SectionMesh, MirrorSymmetricUic60) {

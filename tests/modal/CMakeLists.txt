@@ -1,6 +1,6 @@
 railmodal_add_test(modal_test
   SOURCES beam_element_test.cpp beam_fe_test.cpp beam_modes_test.cpp beam_static_test.cpp
-          moving_load_closed_form_test.cpp modal_tools_test.cpp
+          moving_load_closed_form_test.cpp modal_tools_test.cpp timoshenko_foundation_test.cpp
   LIBS railmodal_modal)
 # modal_tools_test runs the stage tools through artifact files.
 add_dependencies(modal_test railmodal-mesh-beam railmodal-assemble railmodal-eigs railmodal-static
@@ -9,8 +9,18 @@ add_dependencies(modal_test railmodal-mesh-beam railmodal-assemble railmodal-eig
 # 3D solid rail: 20-node hexahedra, bed faces, cyclic assembly (small meshes built in the test).
 railmodal_add_test(solid_assembly_test SOURCES solid_assembly_test.cpp LIBS railmodal_modal)
 add_dependencies(solid_assembly_test railmodal-mesh-rail railmodal-assemble)
+# The 3D rail's modal stage through the tools: static-correction identity, reduced-model round trip,
+# sliced vs dense vs single-shift modes, free segment's rigid-body modes.
+railmodal_add_test(rail_modes_test SOURCES rail_modes_test.cpp LIBS railmodal_modal)
+add_dependencies(rail_modes_test railmodal-mesh-rail railmodal-assemble railmodal-eigs railmodal-static)
 # Spectrum-slicing shift-invert Lanczos eigensolver against the dense solver.
 railmodal_add_test(slicing_eigensolver_test SOURCES slicing_eigensolver_test.cpp LIBS railmodal_modal)
 # Not a test: wall time and peak memory of the slicing eigensolver on a 50k-DOF pencil.
 add_executable(slicing_benchmark slicing_benchmark.cpp)
 target_link_libraries(slicing_benchmark PRIVATE railmodal_modal)
+# The cyclic UIC60 rail on its bed: lowest vertical and lateral bending pairs against the Timoshenko beam
+# on an elastic foundation with the mesh's own section properties.
+railmodal_add_test(rail_bending_pairs_test SOURCES rail_bending_pairs_test.cpp LIBS railmodal_modal)
+# railmodal-export-modes on a small rail: the .msh reopened with gmsh, the .vtu node order, bad inputs.
+railmodal_add_test(mode_export_test SOURCES mode_export_test.cpp LIBS railmodal_modal railmodal::gmsh)
+add_dependencies(mode_export_test railmodal-mesh-rail railmodal-assemble railmodal-eigs railmodal-export-modes)

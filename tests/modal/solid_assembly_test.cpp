@@ -26,9 +26,13 @@
 #include "mesher/section_properties.hpp"
 #include "modal/solid_assembly.hpp"
 #include "modal/solid_element.hpp"
+#include "modal/timoshenko_foundation.hpp"
+#include "solid_fields.hpp"
 
 namespace rm = railmodal::mesher;
 namespace rmod = railmodal::modal;
+using railmodal::testing::nodal_field;
+using railmodal::testing::rigid_modes;
 using std::numbers::pi;
 
 namespace {
@@ -80,16 +84,6 @@ Eigen::MatrixXd dense(const rmod::SparseMatrix& m) {
   return Eigen::MatrixXd(m);
 }
 
-// Node coordinates with x unwrapped per element are not a global field; for global fields on a cyclic mesh
-// only x-periodic functions are used, evaluated at the stored x.
-template <class Field>
-Eigen::VectorXd nodal_field(const rm::RailMesh& mesh, Field f) {
-  Eigen::VectorXd u(mesh.dof_count());
-  for (Eigen::Index n = 0; n < mesh.node_count(); ++n)
-    u.segment<3>(3 * n) = f(Eigen::Vector3d(mesh.nodes.row(n)));
-  return u;
-}
-
 // The displacement gradient of the linear test field u = B x, and the strain energy density of u,
 // λ (tr ε)² + 2μ ε:ε with ε = sym(B) (eq. 1.6), in closed form.
 const Eigen::Matrix3d kGradient =
@@ -107,17 +101,6 @@ Eigen::VectorXd harmonic(const rm::RailMesh& mesh, double k, int i, bool sine) {
   return nodal_field(mesh, [&](const Eigen::Vector3d& x) {
     return Eigen::Vector3d((sine ? std::sin(k * x.x()) : std::cos(k * x.x())) * Eigen::Vector3d::Unit(i));
   });
-}
-
-// The six rigid-body motions t + θ × x (columns).
-Eigen::MatrixXd rigid_modes(const rm::RailMesh& mesh) {
-  Eigen::MatrixXd r(mesh.dof_count(), 6);
-  for (int m = 0; m < 6; ++m)
-    r.col(m) = nodal_field(mesh, [&](const Eigen::Vector3d& x) {
-      const Eigen::Vector3d e = Eigen::Vector3d::Unit(m % 3);
-      return Eigen::Vector3d(m < 3 ? e : e.cross(x));
-    });
-  return r;
 }
 
 double relative_asymmetry(const rmod::SparseMatrix& m, double sign) {
@@ -242,16 +225,6 @@ TEST(SolidAssembly, FreeSegmentHasSixRigidBodyModesAndMassRhoV) {
 
 namespace {
 
-// Lower root ω of the Timoshenko dispersion relation for a wave of wavenumber k (free bar, no foundation):
-//   (ρ²I/κG) ω⁴ − (ρA + ρI k² + EIρ k²/κG) ω² + EI k⁴ = 0.
-double timoshenko_omega(double k, double E, double nu, double rho, double area, double I, double kappa) {
-  const double G = E / (2 * (1 + nu));
-  const double a = rho * rho * I / (kappa * G),
-               b = rho * area + rho * I * k * k + E * I * rho * k * k / (kappa * G),
-               c = E * I * std::pow(k, 4);
-  return std::sqrt((b - std::sqrt(b * b - 4 * a * c)) / (2 * a));
-}
-
 // Relative error of the computed frequency nearest to the reference.
 double nearest_error(const Eigen::VectorXd& omega, double reference) {
   double best = 1e300;
@@ -278,7 +251,8 @@ TEST(SolidAssembly, CyclicBarBendingConvergesToTimoshenko) {
     for (int n : {1, 2}) {
       const double k = 2 * pi * n / L;
       for (double I : {w * h * h * h / 12, h * w * w * w / 12}) {  // vertical, lateral bending
-        const double reference = timoshenko_omega(k, kSteel.young, nu, kSteel.density, area, I, kappa);
+        const rmod::TimoshenkoOnFoundation bar{kSteel.young, nu, kSteel.density, area, I, kappa, 0.0};
+        const double reference = rmod::timoshenko_branches(bar, k).bending;  // free bar: no foundation
         worst = std::max(worst, nearest_error(omega, reference));
       }
     }

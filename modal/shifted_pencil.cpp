@@ -1,0 +1,151 @@
+#include "modal/shifted_pencil.hpp"
+
+#include <dmumps_c.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "common/error.hpp"
+#include "common/log.hpp"
+
+namespace railmodal::modal {
+
+namespace {
+
+constexpr MUMPS_INT kUseComm = -987654;     // MUMPS's "default communicator" (sequential library)
+constexpr MUMPS_INT kGeneralSymmetric = 2;  // SYM = 2: LDLᵀ with 1x1 and 2x2 pivots, any inertia
+constexpr MUMPS_INT kMetisOrdering = 5;     // the smallest factors on the rail meshes (quick: 2.6e7 entries)
+constexpr int kWorkspaceRetries = 3;
+
+double hz(double lambda) {
+  return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
+}
+
+}  // namespace
+
+struct ShiftedPencil::Mumps {
+  DMUMPS_STRUC_C id{};
+  // Column-major: Eigen's product stays serial. Its OpenMP version (row-major) leaves libgomp threads
+  // spinning between products, against the BLAS threads of the factorisation: 5x slower solves.
+  Eigen::SparseMatrix<double> mass;
+  std::vector<double> k_upper, m_upper, values;  // K, M, K − σM on the upper triangle's entries
+  std::vector<MUMPS_INT> rows, columns;          // 1-based coordinates of those entries
+  double sigma = 0.0;
+  long long factorizations = 0, solves = 0;
+
+  MUMPS_INT& icntl(int i) { return id.icntl[i - 1]; }
+  MUMPS_INT infog(int i) const { return id.infog[i - 1]; }
+
+  void call(MUMPS_INT job) {
+    id.job = job;
+    dmumps_c(&id);
+  }
+};
+
+ShiftedPencil::ShiftedPencil(const Eigen::SparseMatrix<double>& stiffness,
+                             const Eigen::SparseMatrix<double>& mass)
+    : mumps_(std::make_unique<Mumps>()) {
+  Mumps& m = *mumps_;
+  m.mass = mass;
+  // K and M on their union pattern (explicit zeros kept), upper triangles, as coordinates.
+  const Eigen::SparseMatrix<double> k_union = stiffness + 0.0 * mass, m_union = 0.0 * stiffness + mass;
+  for (Eigen::Index j = 0; j < k_union.outerSize(); ++j) {
+    Eigen::SparseMatrix<double>::InnerIterator k(k_union, j), mm(m_union, j);
+    for (; k; ++k, ++mm) {
+      if (k.row() > j) continue;
+      m.rows.push_back(static_cast<MUMPS_INT>(k.row() + 1));
+      m.columns.push_back(static_cast<MUMPS_INT>(j + 1));
+      m.k_upper.push_back(k.value());
+      m.m_upper.push_back(mm.value());
+    }
+  }
+  m.values.resize(m.k_upper.size());
+
+  m.id.comm_fortran = kUseComm;
+  m.id.par = 1;
+  m.id.sym = kGeneralSymmetric;
+  m.call(-1);                                         // initialise
+  for (int stream : {1, 2, 3}) m.icntl(stream) = -1;  // silent: failures become NumericalError
+  m.icntl(4) = 0;
+  m.icntl(7) = kMetisOrdering;
+  m.icntl(13) = 1;  // root front factored like the others, so INFOG(12) counts every negative pivot
+  m.icntl(24) = 1;  // detect null pivots: σ on an eigenvalue
+  m.id.n = static_cast<MUMPS_INT>(stiffness.rows());
+  m.id.nnz = static_cast<MUMPS_INT8>(m.values.size());
+  m.id.irn = m.rows.data();
+  m.id.jcn = m.columns.data();
+  m.id.a = m.values.data();
+  m.call(1);  // analysis
+  if (m.infog(1) < 0) {
+    const int error = m.infog(1);
+    m.call(-2);
+    throw NumericalError(
+        log::cat("shifted pencil: MUMPS analysis of K - sigma M failed (INFOG(1) = ", error, ")"));
+  }
+}
+
+ShiftedPencil::~ShiftedPencil() {
+  mumps_->call(-2);
+}
+
+Eigen::Index ShiftedPencil::size() const {
+  return mumps_->id.n;
+}
+double ShiftedPencil::shift() const {
+  return mumps_->sigma;
+}
+
+void ShiftedPencil::factorize(double sigma) {
+  Mumps& m = *mumps_;
+  for (size_t e = 0; e < m.values.size(); ++e) m.values[e] = m.k_upper[e] - sigma * m.m_upper[e];
+  m.sigma = sigma;
+  ++m.factorizations;
+  for (int attempt = 0;; ++attempt) {
+    m.call(2);
+    // -8/-9: the workspace estimated from the analysis was short (delayed 2x2 pivots): grow it.
+    const bool short_workspace = m.infog(1) == -8 || m.infog(1) == -9;
+    if (!short_workspace || attempt == kWorkspaceRetries) break;
+    m.icntl(14) *= 2;
+  }
+  if (m.infog(1) < 0 || m.infog(28) > 0) {
+    throw NumericalError(log::cat("shifted pencil: LDLT of K - sigma M failed at sigma = ", sigma, " (",
+                                  hz(sigma), " Hz; MUMPS INFOG(1) = ", m.infog(1), ", null pivots ",
+                                  m.infog(28), "): sigma is an eigenvalue to round-off or memory is short"));
+  }
+}
+
+Eigen::Index ShiftedPencil::negative_pivots() const {
+  return mumps_->infog(12);
+}
+
+void ShiftedPencil::solve(double* x, Eigen::Index columns) {
+  Mumps& m = *mumps_;
+  m.id.rhs = x;
+  m.id.nrhs = static_cast<MUMPS_INT>(columns);
+  m.id.lrhs = m.id.n;
+  m.call(3);
+  if (m.infog(1) < 0) {
+    throw NumericalError(log::cat("shifted pencil: MUMPS solve failed (INFOG(1) = ", m.infog(1), ")"));
+  }
+  m.solves += columns;
+}
+
+void ShiftedPencil::multiply_mass(const double* x, double* y) const {
+  const Eigen::Index n = size();
+  Eigen::Map<Eigen::VectorXd>(y, n).noalias() = mumps_->mass * Eigen::Map<const Eigen::VectorXd>(x, n);
+}
+
+long long ShiftedPencil::factorizations() const {
+  return mumps_->factorizations;
+}
+long long ShiftedPencil::solves() const {
+  return mumps_->solves;
+}
+
+double ShiftedPencil::factor_entries() const {
+  const MUMPS_INT entries = mumps_->infog(29);  // negative: millions of entries
+  return entries >= 0 ? static_cast<double>(entries) : -1e6 * static_cast<double>(entries);
+}
+
+}  // namespace railmodal::modal

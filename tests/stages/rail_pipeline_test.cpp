@@ -1,0 +1,97 @@
+// The 3D rail pipeline's make rules (make -C pipelines rail), without running the stages: what `make -n`
+// plans for each case, and make's staleness tracking on artifacts stood in for by empty files.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+#include "tests/common/scratch_dir.hpp"
+#include "tests/stages/tool_runner.hpp"
+
+namespace railmodal::testing {
+namespace {
+
+class RailPipelineTest : public ScratchDirTest {
+ protected:
+  // `make -s -C pipelines <flags> rail` into the scratch directory; its standard output is returned.
+  std::string make(const std::string& flags) const {
+    const std::filesystem::path build = std::filesystem::path(RAILMODAL_BIN_DIR).parent_path();
+    const ToolRun run = run_command("make -s -C " + std::string(RAILMODAL_SOURCE_DIR) + "/pipelines " +
+                                        flags + " rail BUILD_DIR=" + build.string() +
+                                        " OUT=" + file("runs").string() + " > " + file("make.out").string(),
+                                    file("make.log"));
+    status_ = run.status;
+    EXPECT_TRUE(run.status == 0 || flags.find("-q") != std::string::npos) << flags << "\n" << run.errors;
+    return read_text(file("make.out"));
+  }
+  mutable int status_ = -1;
+};
+
+// Position of `text` in `plan`, failing the test if it is absent.
+std::size_t position(const std::string& plan, const std::string& text) {
+  const std::size_t at = plan.find(text);
+  EXPECT_NE(at, std::string::npos) << text << " not in:\n" << plan;
+  return at;
+}
+
+TEST_F(RailPipelineTest, PlansMeshAssembleEigsStaticSummaryForEachCase) {
+  const std::string quick = make("-n");
+  const std::string dir = file("runs/rail-quick-uic60").string();
+  // The stages in dependency order, all in the rail-mesh target's directory.
+  const std::size_t mesh = position(quick, "railmodal-mesh-rail"), fe = position(quick, "railmodal-assemble"),
+                    eigs = position(quick, "railmodal-eigs"),
+                    correction = position(quick, "railmodal-static"),
+                    summary = position(quick, "rail_summary.py --dir " + dir);
+  EXPECT_LT(mesh, fe);
+  EXPECT_LT(fe, eigs);
+  EXPECT_LT(eigs, correction);
+  EXPECT_LT(correction, summary);
+  position(quick, "--modes 200 --modal-damping 0.005 --solver slicing");
+  position(quick, "--modes 200 --speed 83.333333333333 --overwrite --quiet -o " + dir + "/rail.static.h5");
+
+  const std::string paper = make("-n CASE=paper");
+  position(paper, "--modes 2000 --modal-damping 0.005");
+  position(paper, file("runs/rail-paper-uic60/rail.static.h5").string());
+  // Another profile: the same chain in a directory named after it.
+  const std::string profile = file("worn.toml").string();
+  std::filesystem::copy_file(std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/uic60.toml", profile);
+  position(make("-n PROFILE=" + profile), file("runs/rail-quick-worn/rail.static.h5").string());
+}
+
+TEST_F(RailPipelineTest, ReRunsOnlyTheStagesAChangedVariableAffects) {
+  namespace fs = std::filesystem;
+  make("-n");  // writes the args files
+  // Stand-ins for the artifacts, each just newer than what it is made from (the tools, the profile, the
+  // summary script, the args files) and older than any args file a later make rewrites.
+  const std::string source = RAILMODAL_SOURCE_DIR;
+  fs::file_time_type base = std::max(fs::last_write_time(source + "/mesher/profiles/uic60.toml"),
+                                     fs::last_write_time(source + "/pipelines/plot/rail_summary.py"));
+  for (const char* name : {"railmodal-mesh-rail", "railmodal-assemble", "railmodal-eigs", "railmodal-static"})
+    base = std::max(base, fs::last_write_time(tool(name)));
+  const fs::path dir = file("runs/rail-quick-uic60");
+  for (const auto& args : fs::directory_iterator(dir / "args")) fs::last_write_time(args.path(), base);
+  int order = 1;
+  for (const char* name : {"rail.mesh.h5", "rail.fe.h5", "rail.modes.h5", "rail.static.h5", "summary.json"}) {
+    write_text(dir / name, "");
+    fs::last_write_time(dir / name, base + std::chrono::milliseconds(order++));  // make compares to the ns
+  }
+  make("-q");
+  EXPECT_EQ(status_, 0) << "make -q rail: something is stale although every artifact is up to date";
+
+  const std::string static_only = make("-n RAIL_REDUCED_MODES=100");
+  position(static_only, "railmodal-static");
+  position(static_only, "rail_summary.py");
+  for (const char* unaffected : {"railmodal-mesh-rail", "railmodal-assemble", "railmodal-eigs"})
+    EXPECT_EQ(static_only.find(unaffected), std::string::npos) << unaffected << " re-run:\n" << static_only;
+
+  const std::string from_modes = make("-n RAIL_SLICE_MODES=50");
+  position(from_modes, "railmodal-eigs");
+  position(from_modes, "railmodal-static");
+  for (const char* unaffected : {"railmodal-mesh-rail", "railmodal-assemble"})
+    EXPECT_EQ(from_modes.find(unaffected), std::string::npos) << unaffected << " re-run:\n" << from_modes;
+}
+
+}  // namespace
+}  // namespace railmodal::testing
