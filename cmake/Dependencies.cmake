@@ -67,6 +67,14 @@ add_library(railmodal::mumps INTERFACE IMPORTED)
 target_include_directories(railmodal::mumps INTERFACE ${MUMPS_INCLUDE_DIR} ${MUMPS_SEQ_INCLUDE_DIR})
 target_link_libraries(railmodal::mumps INTERFACE ${MUMPS_LIBRARIES} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
 
+# FFTW (double precision): the backend of Eigen's FFT for roughness profiles of any length.
+find_path(FFTW_INCLUDE_DIR fftw3.h)
+find_library(FFTW_LIBRARY fftw3)
+railmodal_require(FFTW_LIBRARY "FFTW 3" libfftw3-dev)
+add_library(railmodal::fftw INTERFACE IMPORTED)
+target_include_directories(railmodal::fftw INTERFACE ${FFTW_INCLUDE_DIR})
+target_link_libraries(railmodal::fftw INTERFACE ${FFTW_LIBRARY})
+
 find_library(ARPACK_LIBRARY arpack)
 railmodal_require(ARPACK_LIBRARY "ARPACK-ng" libarpack2-dev)
 add_library(railmodal::arpack INTERFACE IMPORTED)

@@ -275,7 +275,7 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   std::vector<Pairs> slices;
   Eigen::Index found = 0;
   long long solves_mark = 0;
-  double time_mark = seconds();
+  double time_mark = 0.0;  // the first run counts in slice 1
   for (int index = 0, attempt = 0;;) {
     const Pairs above = modes_in(run, lower, run.top());
     const Eigen::Index wanted =

@@ -10,7 +10,7 @@
 namespace railmodal::modal {
 
 struct SlicingOptions {
-  // Target number of modes per slice (Krylov basis ~2.5x this, eq. 2.6c).
+  // nev of a run: the modes per slice (Krylov basis 2 nev + 20, eq. 2.6c).
   Eigen::Index modes_per_slice = 100;
   // Test hook: in this slice (0-based) drop the highest mode found on every
   // attempt, so the inertia check must fail (-1: off).

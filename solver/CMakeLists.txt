@@ -10,8 +10,9 @@ add_library(railmodal_solver
   newmark.cpp
   dormand_prince.cpp
   discrepancy.cpp
+  roughness.cpp
 )
 target_include_directories(railmodal_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railmodal_solver PUBLIC railmodal_common
-  PRIVATE railmodal::lapacke railmodal::suitesparse OpenMP::OpenMP_CXX)
+  PRIVATE railmodal::lapacke railmodal::suitesparse railmodal::fftw OpenMP::OpenMP_CXX)
 add_subdirectory(tools)

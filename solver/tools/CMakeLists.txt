@@ -3,3 +3,6 @@ target_sources(railmodal_solver PRIVATE ../scenario.cpp ../model_systems.cpp ../
 target_link_libraries(railmodal_solver PUBLIC railmodal_modal PRIVATE tomlplusplus::tomlplusplus)
 add_executable(railmodal-solve railmodal-solve.cpp)
 target_link_libraries(railmodal-solve PRIVATE railmodal_solver)
+# railmodal-roughness: a random roughness profile from a third-octave spectrum (railmodal.roughness).
+add_executable(railmodal-roughness railmodal-roughness.cpp)
+target_link_libraries(railmodal-roughness PRIVATE railmodal_solver)

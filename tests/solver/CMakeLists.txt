@@ -10,3 +10,6 @@ railmodal_add_test(solver_allocation_test SOURCES test_allocation.cpp LIBS railm
 add_executable(solver_bench bench_integrators.cpp)
 target_link_libraries(solver_bench PRIVATE railmodal_solver)
 set_target_properties(solver_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Roughness synthesis, third-octave analysis and contact filter, and the railmodal-roughness tool.
+railmodal_add_test(roughness_test SOURCES roughness_test.cpp LIBS railmodal_solver)
+add_dependencies(roughness_test railmodal-roughness)
