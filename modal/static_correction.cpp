@@ -26,10 +26,12 @@ double required_attribute(const io::ArtifactReader& reader, const std::string& k
 StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen::MatrixXd& loads) {
   SparseMatrix k_eq = equivalent_stiffness(fe, speed);
   k_eq.makeCompressed();
-  Eigen::UmfPackLU<SparseMatrix> lu(k_eq);
+  // 64-bit indices (umfpack_dl): the LU of the paper rail's K_eq outgrows umfpack_di's 32-bit workspace.
+  const Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long> k_eq_long = k_eq;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>> lu(k_eq_long);
   if (lu.info() != Eigen::Success) {
     throw NumericalError(log::cat("static solve: UMFPACK could not factorise K_eq at V = ", speed,
-                                  " m/s (singular stiffness)"));
+                                  " m/s (singular stiffness, or out of memory)"));
   }
   StaticSolution solution;
   solution.displacements = lu.solve(loads);
