@@ -9,6 +9,16 @@ macro(railmodal_require found what package)
   endif()
 endmacro()
 
+# A library with one header and one shared object, as the imported target railmodal::<name>.
+macro(railmodal_import_library name header library what package)
+  find_path(${name}_INCLUDE_DIR ${header})
+  find_library(${name}_LIBRARY ${library})
+  railmodal_require(${name}_LIBRARY "${what}" ${package})
+  add_library(railmodal::${name} INTERFACE IMPORTED)
+  target_include_directories(railmodal::${name} INTERFACE ${${name}_INCLUDE_DIR})
+  target_link_libraries(railmodal::${name} INTERFACE ${${name}_LIBRARY})
+endmacro()
+
 find_package(Eigen3 3.4 QUIET NO_MODULE)
 railmodal_require(Eigen3_FOUND "Eigen 3.4" libeigen3-dev)
 
@@ -68,24 +78,14 @@ target_include_directories(railmodal::mumps INTERFACE ${MUMPS_INCLUDE_DIR} ${MUM
 target_link_libraries(railmodal::mumps INTERFACE ${MUMPS_LIBRARIES} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
 
 # FFTW (double precision): the backend of Eigen's FFT for roughness profiles of any length.
-find_path(FFTW_INCLUDE_DIR fftw3.h)
-find_library(FFTW_LIBRARY fftw3)
-railmodal_require(FFTW_LIBRARY "FFTW 3" libfftw3-dev)
-add_library(railmodal::fftw INTERFACE IMPORTED)
-target_include_directories(railmodal::fftw INTERFACE ${FFTW_INCLUDE_DIR})
-target_link_libraries(railmodal::fftw INTERFACE ${FFTW_LIBRARY})
+railmodal_import_library(fftw fftw3.h fftw3 "FFTW 3" libfftw3-dev)
 
 find_library(ARPACK_LIBRARY arpack)
 railmodal_require(ARPACK_LIBRARY "ARPACK-ng" libarpack2-dev)
 add_library(railmodal::arpack INTERFACE IMPORTED)
 target_link_libraries(railmodal::arpack INTERFACE ${ARPACK_LIBRARY} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
 
-find_path(GMSH_INCLUDE_DIR gmsh.h)
-find_library(GMSH_LIBRARY gmsh)
-railmodal_require(GMSH_LIBRARY "gmsh SDK" libgmsh-dev)
-add_library(railmodal::gmsh INTERFACE IMPORTED)
-target_include_directories(railmodal::gmsh INTERFACE ${GMSH_INCLUDE_DIR})
-target_link_libraries(railmodal::gmsh INTERFACE ${GMSH_LIBRARY})
+railmodal_import_library(gmsh gmsh.h gmsh "gmsh SDK" libgmsh-dev)
 
 if(RAILMODAL_BUILD_TESTS)
   find_package(GTest QUIET)
