@@ -1,6 +1,8 @@
 #include "modal/static_correction.hpp"
 
 #include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "common/artifact.hpp"
@@ -19,6 +21,27 @@ double required_attribute(const io::ArtifactReader& reader, const std::string& k
   const auto value = reader.numeric_attribute("", key);
   if (!value) throw InputError("file '" + reader.path().string() + "': missing root attribute '" + key + "'");
   return *value;
+}
+
+// The modal part of eq. 5.1 and R = full − modal at the contact and output rows, for the first m modes
+// (Φᵀ B = Φ_cᵀ).
+void subtract_modal_flexibility(const ReducedModel& model, double speed, StaticCorrection& correction) {
+  const Eigen::PartialPivLU<Eigen::MatrixXd> modal_lu(modal_stiffness(model, speed));
+  // K̃ ≈ diag(ω²) below the critical speed, condition ~ (ω_m/ω_1)²; a reciprocal
+  // condition under 1e-14 means the modal stiffness is singular to working precision.
+  if (modal_lu.rcond() < 1e-14) {
+    throw NumericalError(log::cat("static correction: the modal stiffness is singular at V = ", speed,
+                                  " m/s (reciprocal condition ", modal_lu.rcond(), ")"));
+  }
+  const Eigen::MatrixXd modal_coordinates = modal_lu.solve(model.contact_rows.transpose());
+  correction.speed = speed;
+  correction.modes = model.mode_count();
+  correction.modal_contact = model.contact_rows * modal_coordinates;
+  correction.contact = correction.full_contact - correction.modal_contact;
+  correction.output = correction.full_output - model.output_rows * modal_coordinates;
+  correction.identity_error =
+      (correction.modal_contact + correction.contact - correction.full_contact).norm() /
+      correction.full_contact.norm();
 }
 
 }  // namespace
@@ -49,41 +72,34 @@ StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model,
         "static correction: the FE model and the modes disagree on the contact/output DOFs "
         "(modes computed from another FE artifact?)");
   }
-  StaticCorrection correction;
-  correction.speed = speed;
-  correction.modes = model.mode_count();
-
   // Physical static flexibility, eq. 5.1 first term: K_eq⁻¹ B at the contact and output rows.
+  StaticCorrection correction;
   const Eigen::MatrixXd loads = unit_columns(fe.dof_count(), fe.contact_dofs);
   const StaticSolution solution = static_displacements(fe, speed, loads);
-  const Eigen::MatrixXd& full = solution.displacements;
   correction.static_solve_residual = solution.relative_residual;
-  correction.full_contact = full(fe.contact_dofs, Eigen::all);
-  const Eigen::MatrixXd full_output = full(fe.output_dofs, Eigen::all);
-
-  // Modal static flexibility, eq. 5.1 second term: Φ K̃⁻¹ Φ_cᵀ (Φᵀ B = Φ_cᵀ).
-  const Eigen::PartialPivLU<Eigen::MatrixXd> modal_lu(modal_stiffness(model, speed));
-  // K̃ ≈ diag(ω²) below the critical speed, condition ~ (ω_m/ω_1)²; a reciprocal
-  // condition under 1e-14 means the modal stiffness is singular to working precision.
-  if (modal_lu.rcond() < 1e-14) {
-    throw NumericalError(log::cat("static correction: the modal stiffness is singular at V = ", speed,
-                                  " m/s (reciprocal condition ", modal_lu.rcond(), ")"));
-  }
-  const Eigen::MatrixXd modal_coordinates = modal_lu.solve(model.contact_rows.transpose());
-  correction.modal_contact = model.contact_rows * modal_coordinates;
-
-  correction.contact = correction.full_contact - correction.modal_contact;
-  correction.output = full_output - model.output_rows * modal_coordinates;
-  correction.identity_error =
-      (correction.modal_contact + correction.contact - correction.full_contact).norm() /
-      correction.full_contact.norm();
+  correction.full_contact = solution.displacements(fe.contact_dofs, Eigen::all);
+  correction.full_output = solution.displacements(fe.output_dofs, Eigen::all);
+  // Modal static flexibility, eq. 5.1 second term.
+  subtract_modal_flexibility(model, speed, correction);
   return correction;
+}
+
+StaticCorrection truncated_correction(const StaticCorrection& correction, const ReducedModel& model,
+                                      double speed) {
+  // The physical flexibility depends on V through K_eq(V): it must be the run's speed.
+  if (std::abs(correction.speed - speed) > 1e-9 * std::max(1.0, std::abs(speed)))
+    throw InputError(
+        log::cat("static correction: computed at V = ", correction.speed, " m/s, needed at ", speed, " m/s"));
+  StaticCorrection truncated = correction;
+  subtract_modal_flexibility(model, speed, truncated);
+  return truncated;
 }
 
 void write_static_correction(const StaticCorrection& correction, io::ArtifactWriter& writer) {
   writer.write("residual_flexibility/contact", correction.contact, "m/N");
   writer.write("residual_flexibility/output", correction.output, "m/N");
   writer.write("full_static/contact", correction.full_contact, "m/N");
+  writer.write("full_static/output", correction.full_output, "m/N");
   writer.write("modal_static/contact", correction.modal_contact, "m/N");
   writer.set_attribute("", "speed", correction.speed);
   writer.set_attribute("", "modes", static_cast<long long>(correction.modes));
@@ -105,6 +121,7 @@ StaticCorrection read_static_correction(const std::filesystem::path& path) {
   }
   correction.output = reader.read_matrix("residual_flexibility/output", -1, n_c);
   correction.full_contact = reader.read_matrix("full_static/contact", n_c, n_c);
+  correction.full_output = reader.read_matrix("full_static/output", correction.output.rows(), n_c);
   correction.modal_contact = reader.read_matrix("modal_static/contact", n_c, n_c);
   return correction;
 }

@@ -21,7 +21,7 @@ class ArtifactWriter;
 namespace railmodal::modal {
 
 inline constexpr const char* kStaticSchema = "railmodal.static";
-inline constexpr int kStaticSchemaVersion = 1;
+inline constexpr int kStaticSchemaVersion = 2;  // 2: full_static/output (truncation without a new solve)
 
 struct StaticCorrection {
   double speed = 0.0;             // V (m/s)
@@ -29,6 +29,7 @@ struct StaticCorrection {
   Eigen::MatrixXd contact;        // R_cc (n_c x n_c, m/N)
   Eigen::MatrixXd output;         // R_oc (n_o x n_c, m/N)
   Eigen::MatrixXd full_contact;   // (K_eq⁻¹ B)_c: the physical static flexibility at the loaded DOFs
+  Eigen::MatrixXd full_output;    // (K_eq⁻¹ B)_o: the same at the output DOFs
   Eigen::MatrixXd modal_contact;  // Φ_c K̃⁻¹ Φ_cᵀ: what the m modes alone give
   // ‖Φ_c K̃⁻¹ Φ_cᵀ + R_cc − (K_eq⁻¹B)_c‖ / ‖(K_eq⁻¹B)_c‖ (eq. 5.2, Frobenius).
   double identity_error = 0.0;
@@ -47,6 +48,12 @@ StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen
 // R of eq. 5.1 for the modes of `model` (already truncated to m). The loaded
 // DOFs are model.contact_dofs, which must be the FE model's.
 StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed);
+
+// R for the modes of `model` (the first m of those the correction was made with, or any other m of the
+// same FE model) from the physical flexibility (K_eq⁻¹B)_c,o the correction carries, which does not
+// depend on m (eq. 5.3): truncation needs no new static solve. InputError if the speed differs.
+StaticCorrection truncated_correction(const StaticCorrection& correction, const ReducedModel& model,
+                                      double speed);
 
 void write_static_correction(const StaticCorrection& correction, io::ArtifactWriter& writer);
 StaticCorrection read_static_correction(const std::filesystem::path& path);

@@ -4,6 +4,7 @@
 #   make -C pipelines beam1d BUILD_DIR=... OUT=...
 #   make -C pipelines rail-mesh [CASE=quick|paper] [PROFILE=<rail profile file>]   # 3D rail mesh + .msh
 #   make -C pipelines rail [CASE=quick|paper] [PROFILE=<rail profile file>]  # + FE, modes, static, summary
+#   make -C pipelines -j2 rail-study [CASE=quick|paper] [STUDY_MODES="40 80"]  # + the scheme/mode sweep
 # A stage also re-runs when its arguments change: each stage's arguments are kept in a .args file that
 # is rewritten only when they differ.
 
@@ -14,7 +15,7 @@ BIN       := $(abspath $(BUILD_DIR))/bin
 PYTHON    ?= /usr/bin/python3
 PIPE      := $(ROOT)/pipelines
 
-.PHONY: all beam1d rail-mesh rail clean
+.PHONY: all beam1d rail-mesh rail rail-study clean
 all: beam1d
 
 # $(call args_file,path,arguments): path of a file holding `arguments`, rewritten only when they change.
@@ -107,6 +108,48 @@ $(RAIL)/summary.json: $(PIPE)/plot/rail_summary.py $(RAIL)/rail.modes.h5 $(RAIL)
 	$(PYTHON) $< --dir $(RAIL) -o $@
 # No recipe of its own, so `make -q rail` tells whether anything is stale.
 rail: $(RAIL)/summary.json
+
+# The rail study (cases/rail-study.mk): roughness, the contact force of a rigid wheel on all stored modes,
+# then every scheme on the first m modes (+ static correction) for each m of STUDY_MODES under that force.
+STUDY := $(RAIL)/study
+STUDY_LARGEST := $(lastword $(sort $(STUDY_MODES)))
+$(STUDY)/rail.roughness.h5: $(BIN)/railmodal-roughness \
+                            $(call args_file,$(STUDY)/args/roughness,$(RAIL_LENGTH) $(RAIL_SPEED) $(STUDY_STEP) $(STUDY_SEED))
+	$< --length $(RAIL_LENGTH) --speed $(RAIL_SPEED) --time-step $(STUDY_STEP) --seed $(STUDY_SEED) \
+	   --overwrite --quiet -o $@
+$(STUDY)/contact.h5: $(BIN)/railmodal-contact-force $(RAIL)/rail.modes.h5 $(RAIL)/rail.static.h5 \
+                     $(STUDY)/rail.roughness.h5 $(call args_file,$(STUDY)/args/contact,$(STUDY_FORCE_ARGS))
+	$< --modes-file $(RAIL)/rail.modes.h5 --static $(RAIL)/rail.static.h5 --roughness $(STUDY)/rail.roughness.h5 \
+	   $(STUDY_FORCE_ARGS) --overwrite --quiet -o $@
+# Scenarios: the dynamic contact force pushing the contact node down (its x, y, z DOFs), from rest.
+study_scenario = printf 'speed = %s\n[load]\ntype = "series"\nfile = "contact.h5"\ndirection = [0.0, 0.0, -1.0]\n[time]\nend = %s\nstep = %s\n' $(RAIL_SPEED) $1 $(STUDY_STEP) > $@
+$(STUDY)/study.toml: $(call args_file,$(STUDY)/args/scenario,$(RAIL_SPEED) $(STUDY_DURATION) $(STUDY_STEP))
+	$(call study_scenario,$(STUDY_DURATION))
+$(STUDY)/check.toml: $(call args_file,$(STUDY)/args/check,$(RAIL_SPEED) $(STUDY_CHECK_DURATION) $(STUDY_STEP))
+	$(call study_scenario,$(STUDY_CHECK_DURATION))
+
+STUDY_SCHEME_decoupled-foh := --scheme decoupled --hold foh
+STUDY_SCHEME_decoupled-zoh := --scheme decoupled --hold zoh
+STUDY_SCHEME_newmark       := --scheme newmark
+STUDY_SCHEME_ode45         := --scheme dormand-prince
+STUDY_SCHEME_rk-tight      := --scheme dormand-prince --rel-tol 1e-9 --abs-tol 1e-15
+# $(call study_run,name,modes,scheme,scenario); one thread per run: make -j spreads the runs over the cores.
+define study_run
+$(STUDY)/$1.result.h5: $(BIN)/railmodal-solve $(STUDY)/$4.toml $(STUDY)/contact.h5 $(RAIL)/rail.modes.h5 \
+                       $(RAIL)/rail.static.h5 $$(call args_file,$(STUDY)/args/$1,$2 $(STUDY_SCHEME_$3))
+	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $$< --scenario $(STUDY)/$4.toml --modes-file $(RAIL)/rail.modes.h5 \
+	   --modes $2 --static $(RAIL)/rail.static.h5 $(STUDY_SCHEME_$3) --overwrite --quiet -o $$@
+endef
+$(foreach m,$(STUDY_MODES),$(foreach s,$(STUDY_SCHEMES),$(eval $(call study_run,m$m.$s,$m,$s,study))))
+$(eval $(call study_run,check.decoupled-foh,$(STUDY_LARGEST),decoupled-foh,check))
+$(eval $(call study_run,check.rk-tight,$(STUDY_LARGEST),rk-tight,check))
+
+STUDY_RESULTS := $(foreach m,$(STUDY_MODES),$(foreach s,$(STUDY_SCHEMES),$(STUDY)/m$m.$s.result.h5)) \
+                 $(STUDY)/check.decoupled-foh.result.h5 $(STUDY)/check.rk-tight.result.h5
+$(STUDY)/study.csv: $(PIPE)/plot/rail_study.py $(STUDY_RESULTS)
+	$(PYTHON) $< --dir $(STUDY) --modes $(STUDY_MODES) --schemes $(STUDY_SCHEMES) -o $@
+# No recipe of its own, so `make -q rail-study` tells whether anything is stale.
+rail-study: $(STUDY)/study.csv
 
 clean:
 	rm -rf $(abspath $(OUT))

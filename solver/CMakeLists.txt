@@ -7,6 +7,9 @@ add_library(railmodal_solver
   state_space_basis.cpp
   integration_support.cpp
   decoupled.cpp
+  decoupled_stepper.cpp
+  hertz_contact.cpp
+  wheel_rail_interaction.cpp
   newmark.cpp
   dormand_prince.cpp
   discrepancy.cpp

@@ -1,142 +1,11 @@
 // Decoupled exponential integrator (docs/integrators.md §4.2-§4.4).
-#include <unsupported/Eigen/MatrixFunctions>
-
+#include "solver/decoupled_stepper.hpp"
 #include "solver/integration_support.hpp"
-#include "solver/phi_functions.hpp"
-#include "solver/state_space_basis.hpp"
 
 namespace railmodal::solver {
 namespace {
 
-using Eigen::ArrayXcd;
-using Eigen::MatrixXcd;
-using Complex = std::complex<double>;
-
 const std::string scheme = "decoupled integrator";
-
-// D = diag(sqrt|diag(M^-1 K)|, 1): x~ = D x has displacement rows in
-// velocity units, so that conditioning is measured in an energy-like norm
-// (4.10). Rigid DOFs get a floor of 1e-3 of the largest entry.
-VectorXd state_scaling(const MatrixXd& state_matrix) {
-  const Index n = state_matrix.rows() / 2;
-  VectorXd d = state_matrix.bottomLeftCorner(n, n).diagonal().cwiseAbs().cwiseSqrt();
-  const double largest = d.size() > 0 ? d.maxCoeff() : 0.0;
-  if (largest > 0.0)
-    d = d.cwiseMax(1e-3 * largest);
-  else
-    d.setOnes();
-  VectorXd scaling(2 * n);
-  scaling << d, VectorXd::Ones(n);
-  return scaling;
-}
-
-SpectralOptions spectral_options(const DecoupledOptions& options) {
-  SpectralOptions spectral;
-  spectral.max_eigenvalue_condition = options.max_eigenvalue_condition;
-  spectral.cluster_tolerance = options.cluster_tolerance;
-  spectral.max_block_size = options.max_exact_block_size;
-  spectral.pseudoinverse = options.inverse == ProjectionInverse::pseudoinverse;
-  return spectral;
-}
-
-// The complex coordinates of (4.6) as interleaved doubles (re, im, re, ...),
-// so that the load and output maps are plain real products.
-Eigen::Map<VectorXd> as_real(ArrayXcd& z) {
-  return {reinterpret_cast<double*>(z.data()), 2 * z.size()};
-}
-Eigen::Map<const VectorXd> as_real(const ArrayXcd& z) {
-  return {reinterpret_cast<const double*>(z.data()), 2 * z.size()};
-}
-
-// One step of (4.7)/(4.8) for every decoupled coordinate and for the exact
-// block, with everything the loop needs precomputed: O(k nl) per step and
-// O(ny k) per output sample, no allocation.
-class DecoupledStepper {
- public:
-  DecoupledStepper(const StateSpaceBasis& basis, const SecondOrderSystem& system, double h, LoadHold hold) {
-    const Index n = system.size(), k = basis.eigenvalues().size(), nb = basis.block_matrix().rows();
-    const MatrixXd load_accelerations = system.mass_inverse_load();  // M^-1 B: the lower half of 𝔹 (4.2)
-    modal_load_ = basis.left().rightCols(n) * load_accelerations;    // W 𝔹 (4.6)
-    modal_output_t_ =
-        interleaved_output_transposed(system.output_rows() * basis.right().topRows(n) *
-                                      basis.weights().matrix().cast<Complex>().asDiagonal());  // (4.13)
-    growth_.resize(k);
-    weight_now_.resize(k);
-    weight_next_.resize(k);
-    for (Index j = 0; j < k; ++j) {
-      const PhiValues phi = phi_functions(basis.eigenvalues()(j) * h);
-      growth_(j) = phi.exp;
-      weight_now_(j) = hold == LoadHold::zero_order ? h * phi.phi1 : h * (phi.phi1 - phi.phi2);
-      weight_next_(j) = hold == LoadHold::zero_order ? 0.0 : h * phi.phi2;
-    }
-    set_block(basis.block_matrix(), basis.block_left().rightCols(n) * load_accelerations, h, hold);
-    block_output_t_ = (system.output_rows() * basis.block_right().topRows(n)).transpose();
-    s_.resize(k);
-    load_now_.resize(k);
-    load_next_.resize(k);
-    block_state_.resize(nb);
-    block_scratch_.resize(nb);
-  }
-
-  // s = W x0, s_b = W_b x0 (4.5).
-  void start(const StateSpaceBasis& basis, const VectorXd& x0, const VectorXd& f0) {
-    s_ = (basis.left() * x0).array();
-    block_state_.noalias() = basis.block_left() * x0;
-    as_real(load_now_).noalias() = real_view(modal_load_) * f0;
-  }
-
-  void step(const VectorXd& f_now, const VectorXd& f_next) {
-    as_real(load_next_).noalias() = real_view(modal_load_) * f_next;
-    s_ = growth_ * s_ + weight_now_ * load_now_ + weight_next_ * load_next_;  // (4.7)/(4.8)
-    load_now_.swap(load_next_);
-    block_scratch_.noalias() = block_growth_ * block_state_;  // (4.12)
-    block_scratch_.noalias() += block_now_ * f_now;
-    block_scratch_.noalias() += block_next_ * f_next;
-    block_state_.swap(block_scratch_);
-  }
-
-  // y_model = Re(Y V diag(w) s) + Y Z s_b (4.13). The maps are stored
-  // transposed: ny is small, so each output is one long contiguous dot product.
-  template <typename Column>
-  void write_output(Column& y) const {
-    y.noalias() = modal_output_t_.transpose() * as_real(s_);
-    y.noalias() += block_output_t_.transpose() * block_state_;
-  }
-
- private:
-  static Eigen::Map<const MatrixXd> real_view(const MatrixXcd& m) {
-    return {reinterpret_cast<const double*>(m.data()), 2 * m.rows(), m.cols()};
-  }
-  // Rows (Re a_j, -Im a_j) of the transpose: Re(a s) = Re a Re s - Im a Im s.
-  static MatrixXd interleaved_output_transposed(const MatrixXcd& a) {
-    MatrixXd out(2 * a.cols(), a.rows());
-    for (Index j = 0; j < a.cols(); ++j) {
-      out.row(2 * j) = a.col(j).real().transpose();
-      out.row(2 * j + 1) = -a.col(j).imag().transpose();
-    }
-    return out;
-  }
-  // Van Loan (4.12): exp([[T h, B_b h, 0], [0, 0, I], [0, 0, 0]]) holds
-  // e^{T h}, h phi1(T h) B_b and h phi2(T h) B_b.
-  void set_block(const MatrixXd& t, const MatrixXd& block_load, double h, LoadHold hold) {
-    const Index nb = t.rows(), nl = block_load.cols();
-    MatrixXd augmented = MatrixXd::Zero(nb + 2 * nl, nb + 2 * nl);
-    augmented.topLeftCorner(nb, nb) = t * h;
-    augmented.block(0, nb, nb, nl) = block_load * h;
-    augmented.block(nb, nb + nl, nl, nl).setIdentity();
-    const MatrixXd e = augmented.exp();
-    const MatrixXd phi1_term = e.block(0, nb, nb, nl), phi2_term = e.block(0, nb + nl, nb, nl);
-    block_growth_ = e.topLeftCorner(nb, nb);
-    block_now_ = hold == LoadHold::zero_order ? phi1_term : MatrixXd(phi1_term - phi2_term);
-    block_next_ = hold == LoadHold::zero_order ? MatrixXd(MatrixXd::Zero(nb, nl)) : phi2_term;
-  }
-
-  MatrixXcd modal_load_;
-  MatrixXd modal_output_t_, block_output_t_;
-  ArrayXcd growth_, weight_now_, weight_next_, s_, load_now_, load_next_;
-  MatrixXd block_growth_, block_now_, block_next_;
-  VectorXd block_state_, block_scratch_;
-};
 
 }  // namespace
 
@@ -148,8 +17,7 @@ IntegrationResult integrate_decoupled(const SecondOrderSystem& system, const Loa
   const OutputGrid out = output_grid(grid, scheme);
   const Index k_out = steps_per_output(grid, scheme);
   const VectorXd x0 = initial_state_vector(initial, system.size(), scheme);
-  const MatrixXd a = system.state_matrix();
-  const StateSpaceBasis basis(a, state_scaling(a), spectral_options(options));
+  const StateSpaceBasis basis = decoupled_basis(system, options);
   DecoupledStepper stepper(basis, system, grid.step, options.hold);
 
   // 2. Stepping: one load evaluation per step, outputs every k_out steps.

@@ -17,17 +17,21 @@
 
 namespace railmodal::solver {
 
-std::unique_ptr<SecondOrderSystem> physical_system(const modal::FeModel& fe, double speed);
+// `load_direction` d (empty: one load per loaded DOF): a load along one fixed combination of the loaded
+// DOFs, so the system has the single load column B d (modal: Φ_cᵀ d, correction R d) and the
+// integrators' load terms cost O(m), not O(m n_c), per step. InputError if d has the wrong size.
+std::unique_ptr<SecondOrderSystem> physical_system(const modal::FeModel& fe, double speed,
+                                                   const VectorXd& load_direction = {});
 
-// `correction` (may be null) must be for the model's mode count and `speed`:
-// check_correction_matches() says so with the file named.
+// `correction` (may be null) must be for the model's mode count and `speed` (correction_for()).
 std::unique_ptr<SecondOrderSystem> modal_system(const modal::ReducedModel& model, double speed,
-                                                const modal::StaticCorrection* correction);
+                                                const modal::StaticCorrection* correction,
+                                                const VectorXd& load_direction = {});
 
-// InputError naming `static_file` when the correction was computed for
-// another number of modes, another speed or other loaded DOFs.
-void check_correction_matches(const modal::StaticCorrection& correction,
-                              const std::filesystem::path& static_file, const modal::ReducedModel& model,
-                              double speed);
+// The static correction of `static_file` for the model's m modes at `speed`: as stored when it was made
+// for m modes, else re-derived for m from its m-independent physical flexibility (eq. 5.3, no new static
+// solve). InputError naming the file for another speed or other loaded/output DOFs.
+modal::StaticCorrection correction_for(const std::filesystem::path& static_file,
+                                       const modal::ReducedModel& model, double speed);
 
 }  // namespace railmodal::solver

@@ -27,18 +27,40 @@ const toml::table& section_table(const toml::table& root, const std::string& nam
   return *table;
 }
 
-Eigen::VectorXd force_vector(const toml::table& load, const std::string& file) {
-  const toml::array* values = load["force"].as_array();
+// The non-empty array of finite numbers at load.`key`; `meaning` completes the error message.
+Eigen::VectorXd number_array(const toml::table& load, const std::string& key, const std::string& meaning,
+                             const std::string& file) {
+  const toml::array* values = load[key].as_array();
   if (!values || values->empty())
-    throw InputError(file + ": field 'load.force' must be a non-empty array of numbers (N per loaded DOF)");
-  Eigen::VectorXd force(static_cast<Eigen::Index>(values->size()));
+    throw InputError(file + ": field 'load." + key + "' must be a non-empty array of numbers (" + meaning +
+                     ")");
+  Eigen::VectorXd vector(static_cast<Eigen::Index>(values->size()));
   for (std::size_t i = 0; i < values->size(); ++i) {
     const auto value = (*values)[i].value<double>();
     if (!value || !std::isfinite(*value))
-      throw InputError(file + ": entry " + std::to_string(i) + " of 'load.force' is not a finite number");
-    force(static_cast<Eigen::Index>(i)) = *value;
+      throw InputError(file + ": entry " + std::to_string(i) + " of 'load." + key +
+                       "' is not a finite number");
+    vector(static_cast<Eigen::Index>(i)) = *value;
   }
-  return force;
+  return vector;
+}
+
+// [load] type = "series": the force artifact (a path relative to the scenario file), its direction and
+// whether the preload is removed; the series must cover the simulated time.
+void read_series_load(const toml::table& load, const std::filesystem::path& scenario_path,
+                      Scenario& scenario) {
+  const std::string file = scenario_path.string();
+  const auto series_file = load["file"].value<std::string>();
+  if (!series_file) throw InputError(file + ": field 'load.file' (the contact-force artifact) is missing");
+  scenario.series_file = std::filesystem::path(*series_file).is_absolute()
+                             ? std::filesystem::path(*series_file)
+                             : scenario_path.parent_path() / *series_file;
+  scenario.series = read_contact_force(scenario.series_file);
+  scenario.direction = number_array(load, "direction", "weight per loaded DOF", file);
+  if (scenario.direction.norm() == 0.0) throw InputError(file + ": field 'load.direction' is all zero");
+  if (load["subtract_preload"] && !load["subtract_preload"].is_boolean())
+    throw InputError(file + ": field 'load.subtract_preload' must be true or false");
+  scenario.subtract_preload = load["subtract_preload"].value_or(true);
 }
 
 }  // namespace
@@ -61,10 +83,15 @@ Scenario read_scenario(const std::filesystem::path& path) {
 
   const toml::table& load = section_table(root, "load", file);
   const std::string kind = load["type"].value_or(std::string{});
-  if (kind != "constant")
-    throw InputError(file + ": field 'load.type' must be \"constant\", found \"" + kind + "\"");
-  scenario.load_kind = LoadKind::constant;
-  scenario.force = force_vector(load, file);
+  if (kind == "constant") {
+    scenario.load_kind = LoadKind::constant;
+    scenario.force = number_array(load, "force", "N per loaded DOF", file);
+  } else if (kind == "series") {
+    scenario.load_kind = LoadKind::series;
+    read_series_load(load, path, scenario);
+  } else {
+    throw InputError(file + ": field 'load.type' must be \"constant\" or \"series\", found \"" + kind + "\"");
+  }
 
   const toml::table& time = section_table(root, "time", file);
   scenario.grid.t_end = positive_number(time, "time", "end", file);
@@ -73,15 +100,23 @@ Scenario read_scenario(const std::filesystem::path& path) {
       time["output_interval"] ? positive_number(time, "time", "output_interval", file) : scenario.grid.step;
   if (scenario.grid.step > scenario.grid.t_end)
     throw InputError(file + ": field 'time.step' exceeds 'time.end'");
+  if (scenario.series && scenario.grid.t_end > scenario.series->end() * (1.0 + 1e-12))
+    throw InputError(file + ": 'time.end' = " + std::to_string(scenario.grid.t_end) +
+                     " s runs past the end of " + scenario.series_file.string() + " (" +
+                     std::to_string(scenario.series->end()) + " s)");
   return scenario;
 }
 
 nlohmann::json to_json(const Scenario& scenario) {
+  auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+  const nlohmann::json load = scenario.load_kind == LoadKind::constant
+                                  ? nlohmann::json{{"type", "constant"}, {"force", list(scenario.force)}}
+                                  : nlohmann::json{{"type", "series"},
+                                                   {"file", scenario.series_file.string()},
+                                                   {"direction", list(scenario.direction)},
+                                                   {"subtract_preload", scenario.subtract_preload}};
   return {{"speed", scenario.speed},
-          {"load",
-           {{"type", "constant"},
-            {"force",
-             std::vector<double>(scenario.force.data(), scenario.force.data() + scenario.force.size())}}},
+          {"load", load},
           {"time",
            {{"end", scenario.grid.t_end},
             {"step", scenario.grid.step},
@@ -89,7 +124,14 @@ nlohmann::json to_json(const Scenario& scenario) {
 }
 
 LoadFunction make_load(const Scenario& scenario) {
-  return [force = scenario.force](double /*t*/, VectorXd& f) { f = force; };
+  if (scenario.load_kind == LoadKind::constant)
+    return [force = scenario.force](double /*t*/, VectorXd& f) { f = force; };
+  const double offset = scenario.subtract_preload ? scenario.series->preload() : 0.0;
+  return [series = *scenario.series, offset](double t, VectorXd& f) { f(0) = series.at(t) - offset; };
+}
+
+Eigen::VectorXd load_direction(const Scenario& scenario) {
+  return scenario.load_kind == LoadKind::series ? scenario.direction : Eigen::VectorXd{};
 }
 
 }  // namespace railmodal::solver

@@ -10,3 +10,6 @@ RAIL_H_OUTER := 2.1
 # Modes computed and stored, and those the static correction is for.
 RAIL_STORED_MODES := 200
 RAIL_REDUCED_MODES := 200
+# Rail study (cases/rail-study.mk): the mode counts of the sweep.
+include $(ROOT)/pipelines/cases/rail-study.mk
+STUDY_MODES := 40 80 120 160 200

@@ -1,8 +1,12 @@
 # The railmodal-solve stage: scenario files, systems built from the modal artifacts, result artifacts.
-target_sources(railmodal_solver PRIVATE ../scenario.cpp ../model_systems.cpp ../result_artifact.cpp)
+target_sources(railmodal_solver PRIVATE ../scenario.cpp ../model_systems.cpp ../result_artifact.cpp
+  ../contact_force_artifact.cpp)
 target_link_libraries(railmodal_solver PUBLIC railmodal_modal PRIVATE tomlplusplus::tomlplusplus)
 add_executable(railmodal-solve railmodal-solve.cpp)
 target_link_libraries(railmodal-solve PRIVATE railmodal_solver)
 # railmodal-roughness: a random roughness profile from a third-octave spectrum (railmodal.roughness).
 add_executable(railmodal-roughness railmodal-roughness.cpp)
 target_link_libraries(railmodal-roughness PRIVATE railmodal_solver)
+# railmodal-contact-force: a rigid wheel on the modal rail over the roughness (railmodal.contact_force).
+add_executable(railmodal-contact-force railmodal-contact-force.cpp)
+target_link_libraries(railmodal-contact-force PRIVATE railmodal_solver)

@@ -77,9 +77,16 @@ int main(int argc, char** argv) {
     solver::RunDescription run;
     std::unique_ptr<solver::SecondOrderSystem> system;
     std::vector<std::filesystem::path> inputs{scenario_file};
+    const auto direction_for = [&](Eigen::Index loaded_dofs) {
+      const Eigen::VectorXd direction = solver::load_direction(scenario);
+      if (direction.size() != 0 && direction.size() != loaded_dofs)
+        throw InputError(scenario_file + ": 'load.direction' has " + std::to_string(direction.size()) +
+                         " entries, the model has " + std::to_string(loaded_dofs) + " loaded DOFs");
+      return direction;
+    };
     if (!fe_file.empty()) {
       const modal::FeModel fe = modal::read_fe_model(fe_file);
-      system = solver::physical_system(fe, scenario.speed);
+      system = solver::physical_system(fe, scenario.speed, direction_for(fe.contact_dofs.size()));
       run.model = "physical";
       run.contact_outputs = fe.contact_dofs.size();
       inputs.push_back(fe_file);
@@ -88,18 +95,19 @@ int main(int argc, char** argv) {
       const modal::ReducedModel model = modal::read_reduced_model(modes_file, kept);
       std::optional<modal::StaticCorrection> correction;
       if (!static_file.empty()) {
-        correction = modal::read_static_correction(static_file);
-        solver::check_correction_matches(*correction, static_file, model, scenario.speed);
+        correction = solver::correction_for(static_file, model, scenario.speed);
         inputs.push_back(static_file);
       }
-      system = solver::modal_system(model, scenario.speed, correction ? &*correction : nullptr);
+      system = solver::modal_system(model, scenario.speed, correction ? &*correction : nullptr,
+                                    direction_for(model.contact_dofs.size()));
       run.model = "modal";
       run.modes = kept;
       run.static_correction = correction.has_value();
       run.contact_outputs = model.contact_dofs.size();
       inputs.push_back(modes_file);
     }
-    if (scenario.force.size() != system->load_count())
+    if (scenario.load_kind == solver::LoadKind::series) inputs.push_back(scenario.series_file);
+    if (scenario.load_kind == solver::LoadKind::constant && scenario.force.size() != system->load_count())
       throw InputError(scenario_file + ": 'load.force' has " + std::to_string(scenario.force.size()) +
                        " entries, the model has " + std::to_string(system->load_count()) + " loaded DOFs");
 

@@ -2,6 +2,8 @@
 // artifact and its errors on bad input (each names the file and field, exits 2, writes nothing).
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include "common/artifact.hpp"
 #include "tests/common/scratch_dir.hpp"
 #include "tests/stages/tool_runner.hpp"
@@ -83,7 +85,7 @@ TEST_F(SolveToolTest, RejectsALoadOfTheWrongSize) {
   EXPECT_NE(result.errors.find("load.force"), std::string::npos) << result.errors;
 }
 
-TEST_F(SolveToolTest, RejectsAStaticCorrectionOfAnotherSpeedOrModeCount) {
+TEST_F(SolveToolTest, RejectsAStaticCorrectionOfAnotherSpeed) {
   write_scenario(
       "fast.toml",
       "speed = 80\n[load]\ntype = \"constant\"\nforce = [-1e4]\n[time]\nend = 0.001\nstep = 1e-5\n");
@@ -92,10 +94,80 @@ TEST_F(SolveToolTest, RejectsAStaticCorrectionOfAnotherSpeedOrModeCount) {
       run(solve("fast.toml", "--modes-file " + modes_file() + " --modes 10" + correction, "r.h5"));
   EXPECT_EQ(speed.status, 2);
   EXPECT_NE(speed.errors.find("speed"), std::string::npos) << speed.errors;
-  const ToolRun modes =
-      run(solve("s.toml", "--modes-file " + modes_file() + " --modes 12" + correction, "r.h5"));
-  EXPECT_EQ(modes.status, 2);
-  EXPECT_NE(modes.errors.find("b.static.h5"), std::string::npos) << modes.errors;
+  EXPECT_NE(speed.errors.find("b.static.h5"), std::string::npos) << speed.errors;
+}
+
+// A correction made for 10 modes serves a 25-mode run from its physical flexibility (eq. 5.3): the result
+// equals the run with a correction computed for 25 modes, to the round-off of two K̃ solves.
+TEST_F(SolveToolTest, TruncatesTheStaticCorrectionWithoutANewSolve) {
+  ASSERT_EQ(run(tool("railmodal-static") + " --fe " + file("b.fe.h5").string() + " --modes-file " +
+                modes_file() + " --modes 25 --speed 50 -o " + file("b25.static.h5").string())
+                .status,
+            0);
+  const std::string model = "--modes-file " + modes_file() + " --modes 25 --static ";
+  ASSERT_EQ(run(solve("s.toml", model + file("b.static.h5").string(), "from10.h5")).status, 0);
+  ASSERT_EQ(run(solve("s.toml", model + file("b25.static.h5").string(), "from25.h5")).status, 0);
+  const io::ArtifactReader from10(file("from10.h5"), "railmodal.result", 1, 1);
+  const io::ArtifactReader from25(file("from25.h5"), "railmodal.result", 1, 1);
+  const Eigen::MatrixXd u10 = from10.read_matrix("contact/displacement"),
+                        u25 = from25.read_matrix("contact/displacement");
+  EXPECT_LT((u10 - u25).norm(), 1e-12 * u25.norm());
+}
+
+// The study's chain on the small rail: roughness → contact force of a rigid wheel → the force prescribed
+// to railmodal-solve. With the same modes, correction and FOH step, the prescribed-force solve must
+// reproduce the rail displacement the interaction recorded (the same linear system under the same force,
+// one solved with the contact equation, one without): to round-off.
+TEST_F(SolveToolTest, PrescribedContactForceReproducesTheInteraction) {
+  const std::string dir = file("").string();
+  ASSERT_EQ(run(tool("railmodal-roughness") + " --length 10 --speed 50 --time-step 1e-5 --seed 3 -o " + dir +
+                "b.roughness.h5")
+                .status,
+            0);
+  const ToolRun force =
+      run(tool("railmodal-contact-force") + " --modes-file " + modes_file() + " --modes 10 --static " + dir +
+          "b.static.h5 --roughness " + dir +
+          "b.roughness.h5 --speed 50 --time-step 1e-5 --duration 0.02 -o " + dir + "b.contact.h5");
+  ASSERT_EQ(force.status, 0) << force.errors;
+  const io::ArtifactReader contact(file("b.contact.h5"), "railmodal.contact_force", 1, 1);
+  const Eigen::VectorXd rail = contact.read_vector("rail/displacement");
+  ASSERT_EQ(rail.size(), 2001);
+  EXPECT_GT(contact.numeric_attribute("", "dynamic_force_rms").value(), 100.0);  // the roughness is felt
+
+  write_scenario("series.toml",
+                 "speed = 50\n[load]\ntype = \"series\"\nfile = \"b.contact.h5\"\ndirection = [-1.0]\n"
+                 "[time]\nend = 0.02\nstep = 1e-5\n");
+  const ToolRun solved = run(solve("series.toml",
+                                   "--modes-file " + modes_file() + " --modes 10 --static " + dir +
+                                       "b.static.h5 --scheme decoupled --hold foh",
+                                   "series.h5"));
+  ASSERT_EQ(solved.status, 0) << solved.errors;
+  const io::ArtifactReader result(file("series.h5"), "railmodal.result", 1, 1);
+  const Eigen::VectorXd w = result.read_matrix("contact/displacement").row(0).transpose();
+  EXPECT_LT((w - rail).norm(), 1e-12 * rail.norm());  // measured 2e-15
+  EXPECT_EQ(result.header().inputs.size(), 4u);  // scenario, static, modes, contact force
+
+  // Newmark at the same step agrees to its (ωh)² error on the resolved modes, far from round-off.
+  ASSERT_EQ(run(solve("series.toml",
+                      "--modes-file " + modes_file() + " --modes 10 --static " + dir +
+                          "b.static.h5 --scheme newmark",
+                      "newmark.h5"))
+                .status,
+            0);
+  const io::ArtifactReader newmark(file("newmark.h5"), "railmodal.result", 1, 1);
+  const Eigen::VectorXd w_newmark = newmark.read_matrix("contact/displacement").row(0).transpose();
+  EXPECT_LT((w_newmark - rail).norm(), 1e-3 * rail.norm());  // measured 1.4e-4
+  EXPECT_GT((w_newmark - rail).norm(), 1e-9 * rail.norm());
+}
+
+TEST_F(SolveToolTest, NamesTheSeriesFileAndDirection) {
+  write_scenario("missing.toml",
+                 "speed = 50\n[load]\ntype = \"series\"\nfile = \"none.h5\"\ndirection = [-1.0]\n"
+                 "[time]\nend = 0.001\nstep = 1e-5\n");
+  const ToolRun missing = run(solve("missing.toml", "--modes-file " + modes_file(), "r.h5"));
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.errors.find("none.h5"), std::string::npos) << missing.errors;
+  EXPECT_FALSE(std::filesystem::exists(file("r.h5")));
 }
 
 TEST_F(SolveToolTest, RejectsAModelFileOfAnotherSchema) {

@@ -1,0 +1,152 @@
+#!/usr/bin/python3
+"""Table and figures of the rail study (docs/validation.md, "Rail study"; docs/usage.md).
+
+Reads the result artifacts m<m>.<scheme>.result.h5 in --dir for every mode count and scheme, and the
+reference check pair check.decoupled-foh / check.rk-tight. The reference solution is decoupled FOH at the
+largest m: for the prescribed force, linear between its samples, it is exact up to round-off, and the check
+pair shows it against a tight-tolerance Dormand-Prince solution. The discrepancy of a run is
+||u - u_ref||_2 / ||u_ref||_2 of the vertical contact displacement (z, the loaded direction) over the
+whole series (formulation §4).
+
+Writes the CSV (-o; one row per run: scheme, modes, wall_s, setup_s, stepping_s, steps, rejected_steps,
+load_evaluations, discrepancy), study.json (the headline figures) and four figures next to it:
+study_time_series.png (the schemes over the first 0.2 s at the largest m), study_modes_wall.png (a),
+study_modes_discrepancy.png (b), study_wall_discrepancy.png (c).
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+VERTICAL = 2  # contact DOFs x, y, z
+LABELS = {"decoupled-zoh": "decoupled ZOH", "decoupled-foh": "decoupled FOH", "newmark": "Newmark",
+          "ode45": "Dormand-Prince (ode45 controls)"}
+STYLES = {"decoupled-zoh": "s--", "decoupled-foh": "o-", "newmark": "^-", "ode45": "d-"}
+
+
+def read_run(path):
+    with h5py.File(path, "r") as f:
+        if f.attrs.get("schema") != "railmodal.result":
+            sys.exit(f"rail_study: {path}: not a railmodal.result artifact")
+        a = f.attrs
+        return {"time": f["time"][()], "u": f["contact/displacement"][VERTICAL, :],
+                "setup_s": float(a["setup_seconds"]), "stepping_s": float(a["stepping_seconds"]),
+                "steps": int(a["steps"]), "rejected_steps": int(a["rejected_steps"]),
+                "load_evaluations": int(a["load_evaluations"])}
+
+
+def discrepancy(u, reference):
+    if u.shape != reference.shape:
+        sys.exit(f"rail_study: {u.size} samples against the reference's {reference.size}")
+    return float(np.linalg.norm(u - reference) / np.linalg.norm(reference))
+
+
+def figure(path, xlabel, ylabel, series, logx=False):
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for scheme, (x, y) in series.items():
+        ax.plot(x, y, STYLES[scheme], label=LABELS[scheme], markersize=4)
+    ax.set_yscale("log")
+    if logx:
+        ax.set_xscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def time_series_figure(path, runs, largest, schemes, reference):
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True)
+    for scheme in schemes:
+        run = runs[(scheme, largest)]
+        window = run["time"] <= 0.2
+        top.plot(run["time"][window], 1e6 * run["u"][window], label=LABELS[scheme], linewidth=0.8)
+        bottom.plot(run["time"][window], 1e6 * (run["u"] - reference)[window], label=LABELS[scheme],
+                    linewidth=0.8)
+    top.set_ylabel("vertical contact displacement (µm)")
+    top.set_title(f"{largest} modes + static correction, dynamic contact force")
+    bottom.set_ylabel("minus the reference (µm)")
+    bottom.set_xlabel("time (s)")
+    for ax in (top, bottom):
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--dir", required=True)
+    parser.add_argument("--modes", type=int, nargs="+", required=True)
+    parser.add_argument("--schemes", nargs="+", required=True, choices=list(LABELS))
+    parser.add_argument("-o", "--output", required=True)
+    args = parser.parse_args()
+
+    modes = sorted(args.modes)
+    largest = modes[-1]
+    runs = {(s, m): read_run(os.path.join(args.dir, f"m{m}.{s}.result.h5")) for s in args.schemes for m in modes}
+    reference = runs[("decoupled-foh", largest)]["u"]
+    rows = []
+    for (scheme, m), run in sorted(runs.items(), key=lambda item: (item[0][0], item[0][1])):
+        rows.append({"scheme": scheme, "modes": m, "wall_s": run["setup_s"] + run["stepping_s"],
+                     "setup_s": run["setup_s"], "stepping_s": run["stepping_s"], "steps": run["steps"],
+                     "rejected_steps": run["rejected_steps"], "load_evaluations": run["load_evaluations"],
+                     "discrepancy": discrepancy(run["u"], reference)})
+    tmp = args.output + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(tmp, args.output)
+
+    check_foh = read_run(os.path.join(args.dir, "check.decoupled-foh.result.h5"))
+    check_rk = read_run(os.path.join(args.dir, "check.rk-tight.result.h5"))
+    by = {(r["scheme"], r["modes"]): r for r in rows}
+    at_largest = {s: by[(s, largest)] for s in args.schemes}
+    summary = {
+        "largest_modes": largest,
+        "reference": f"decoupled-foh at {largest} modes",
+        "reference_vs_rk_tight": discrepancy(check_foh["u"], check_rk["u"]),
+        "reference_check_duration_s": float(check_rk["time"][-1]),
+        "at_largest_modes": at_largest,
+        "newmark_over_decoupled_foh_stepping": at_largest["newmark"]["stepping_s"] / at_largest["decoupled-foh"]["stepping_s"]
+        if "newmark" in at_largest else None,
+        "decoupled_foh_not_above_newmark_at_every_m": all(
+            by[("decoupled-foh", m)]["discrepancy"] <= by[("newmark", m)]["discrepancy"] for m in modes)
+        if "newmark" in args.schemes else None,
+    }
+    with open(os.path.join(args.dir, "study.json.tmp"), "w") as f:
+        json.dump(summary, f, indent=2)
+    os.replace(os.path.join(args.dir, "study.json.tmp"), os.path.join(args.dir, "study.json"))
+
+    def series(x_key, y_key):
+        return {s: ([by[(s, m)][x_key] for m in modes], [max(by[(s, m)][y_key], 1e-17) for m in modes])
+                for s in args.schemes}
+
+    d = args.dir
+    figure(os.path.join(d, "study_modes_wall.png"), "number of modes", "wall time, set-up + stepping (s)",
+           series("modes", "wall_s"))
+    figure(os.path.join(d, "study_modes_discrepancy.png"), "number of modes",
+           f"discrepancy against decoupled FOH, {largest} modes", series("modes", "discrepancy"))
+    figure(os.path.join(d, "study_wall_discrepancy.png"), "wall time, set-up + stepping (s)",
+           f"discrepancy against decoupled FOH, {largest} modes", series("wall_s", "discrepancy"), logx=True)
+    time_series_figure(os.path.join(d, "study_time_series.png"), runs, largest,
+                       [s for s in ("decoupled-foh", "newmark", "ode45") if s in args.schemes], reference)
+    print(f"rail_study: wrote {args.output}; at {largest} modes: " + ", ".join(
+        f"{s} {r['stepping_s']:.2f} s stepping ({r['steps']} steps)" for s, r in at_largest.items()) +
+        f"; reference vs tight RK {summary['reference_vs_rk_tight']:.2e}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,60 @@
+// The stepping core of the decoupled exponential integrator (docs/integrators.md §4.2–§4.4), shared by
+// integrate_decoupled (prescribed loads) and the wheel/rail interaction (a load that depends on the state
+// at the end of each step, docs/formulation.md §6.2). Internal to railmodal_solver.
+#pragma once
+
+#include "solver/integrators.hpp"
+#include "solver/state_space_basis.hpp"
+
+namespace railmodal::solver {
+
+// The eigenbasis of the system's state matrix (4.2) under the options' conditioning rules (4.10).
+StateSpaceBasis decoupled_basis(const SecondOrderSystem& system, const DecoupledOptions& options);
+
+// One step of (4.7)/(4.8) for every decoupled coordinate and for the exact block, with everything the
+// loop needs precomputed: O(k nl) per step and O(ny k) per output sample, no allocation.
+class DecoupledStepper {
+ public:
+  DecoupledStepper(const StateSpaceBasis& basis, const SecondOrderSystem& system, double h, LoadHold hold);
+
+  // s = W x0, s_b = W_b x0 (4.5), with the load f0 at the start.
+  void start(const StateSpaceBasis& basis, const VectorXd& x0, const VectorXd& f0);
+  // From t to t + h under the load f_now at t and f_next at t + h.
+  void step(const VectorXd& f_now, const VectorXd& f_next);
+
+  // The same step in two halves, for a load f_next that depends on the outputs at t + h: first all but
+  // f_next's share, then that share; in between the outputs are y_free and y = y_free + D f_next
+  // (D = end_load_feedthrough()).
+  void advance_without_end_load(const VectorXd& f_now);
+  void add_end_load(const VectorXd& f_next);
+  // D = ∂y(t + h)/∂f(t + h) (ny x nl): h φ2 terms of (4.8) mapped to the outputs; zero for ZOH.
+  const MatrixXd& end_load_feedthrough() const { return end_load_feedthrough_; }
+
+  // y_model = Re(Y V diag(w) s) + Y Z s_b (4.13), into a column of ny.
+  template <typename Column>
+  void write_output(Column& y) const {
+    y.noalias() = modal_output_t_.transpose() * real(s_);
+    y.noalias() += block_output_t_.transpose() * block_state_;
+  }
+
+ private:
+  using ArrayXcd = Eigen::ArrayXcd;
+  // The complex coordinates as interleaved doubles (re, im, re, ...): load and output maps are real products.
+  static Eigen::Map<VectorXd> real(ArrayXcd& z) {
+    return {reinterpret_cast<double*>(z.data()), 2 * z.size()};
+  }
+  static Eigen::Map<const VectorXd> real(const ArrayXcd& z) {
+    return {reinterpret_cast<const double*>(z.data()), 2 * z.size()};
+  }
+  void set_block(const MatrixXd& t, const MatrixXd& block_load, double h, LoadHold hold);
+  MatrixXd feedthrough() const;
+
+  Eigen::MatrixXcd modal_load_;
+  MatrixXd modal_output_t_, block_output_t_;
+  ArrayXcd growth_, weight_now_, weight_next_, s_, load_now_, load_next_;
+  MatrixXd block_growth_, block_now_, block_next_;
+  VectorXd block_state_, block_scratch_;
+  MatrixXd end_load_feedthrough_;
+};
+
+}  // namespace railmodal::solver

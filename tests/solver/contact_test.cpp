@@ -1,0 +1,217 @@
+// Hertz contact and the rigid wheel on a modal rail (docs/formulation.md §6.1–§6.2), each against
+// something it was not derived from: the Boussinesq surface displacement of the Hertz pressure integrated
+// numerically, the sphere's closed form, free flight under gravity, and the linearised wheel/contact/rail
+// receptance in the frequency domain.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <numbers>
+
+#include "common/error.hpp"
+#include "solver/hertz_contact.hpp"
+#include "solver/wheel_rail_interaction.hpp"
+
+namespace railmodal::solver {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+constexpr double steel_modulus = 210e9, steel_poisson = 0.3;
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+double contact_modulus() {
+  return steel_modulus / (2.0 * (1.0 - steel_poisson * steel_poisson));
+}
+
+// Normal surface approach at (x, y) of both half-spaces under p = p0 sqrt(1 − x²/a² − y²/b²):
+// (1/(π E*)) ∫∫ p / ρ dA (Boussinesq), in polar coordinates about (x, y): ∫dθ ∫₀^{ρ_b(θ)} p dρ, the
+// radial integral by Gauss–Legendre after ρ = ρ_b (1 − s²) (which removes the square-root edge), the
+// angular one by the trapezoidal rule (periodic and smooth: spectrally accurate).
+double boussinesq_approach(const HertzPatch& patch, double force, double x, double y) {
+  const double a = patch.rolling_semi_axis, b = patch.transverse_semi_axis;
+  const double p0 = 3.0 * force / (2.0 * pi * a * b);
+  static const double nodes[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                  -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                  0.7966664774136267,  0.9602898564975363};
+  static const double weights[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                    0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                    0.2223810344533745, 0.1012285362903763};
+  const int angles = 256;
+  double sum = 0.0;
+  for (int k = 0; k < angles; ++k) {
+    const double theta = 2.0 * pi * k / angles, c = std::cos(theta), s = std::sin(theta);
+    // ((x + ρc)/a)² + ((y + ρs)/b)² = 1: α ρ² + 2 β ρ + γ = 0, the positive root.
+    const double alpha = c * c / (a * a) + s * s / (b * b), beta = x * c / (a * a) + y * s / (b * b);
+    const double gamma = x * x / (a * a) + y * y / (b * b) - 1.0;
+    const double rho_b = (-beta + std::sqrt(beta * beta - alpha * gamma)) / alpha;
+    double radial = 0.0;
+    for (int i = 0; i < 8; ++i) {
+      const double u = 0.5 * (nodes[i] + 1.0);  // s ∈ (0, 1)
+      const double rho = rho_b * (1.0 - u * u);
+      const double q = std::pow((x + rho * c) / a, 2) + std::pow((y + rho * s) / b, 2);
+      radial += 0.5 * weights[i] * p0 * std::sqrt(std::max(1.0 - q, 0.0)) * 2.0 * rho_b * u;
+    }
+    sum += radial * 2.0 * pi / angles;
+  }
+  return sum / (pi * contact_modulus());
+}
+
+// Hertz's solution makes the surfaces meet inside the patch: approach = δ − A x² − B y² (A, B: half the
+// relative curvatures). The quadrature resolves this to ~1e-6 of δ (8 radial points on the smooth
+// integrand, 256 angles); a wrong eccentricity or semi-axis shifts it by percents.
+void expect_hertz_surfaces_meet(const ContactRadii& radii, double force) {
+  const HertzContact contact(radii, steel_modulus, steel_poisson);
+  const HertzPatch patch = contact.patch(force);
+  const double a =
+      0.5 * (1.0 / radii.wheel_rolling + (std::isinf(radii.rail_rolling) ? 0.0 : 1.0 / radii.rail_rolling));
+  const double b = 0.5 * ((std::isinf(radii.wheel_transverse) ? 0.0 : 1.0 / radii.wheel_transverse) +
+                          1.0 / radii.rail_transverse);
+  for (const auto& [fx, fy] : {std::pair{0.0, 0.0}, {0.6, 0.0}, {0.0, 0.6}, {0.4, 0.5}}) {
+    const double x = fx * patch.rolling_semi_axis, y = fy * patch.transverse_semi_axis;
+    const double expected = patch.approach - a * x * x - b * y * y;
+    EXPECT_NEAR(boussinesq_approach(patch, force, x, y), expected, 1e-5 * patch.approach)
+        << "at (" << fx << " a, " << fy << " b)";
+  }
+}
+
+TEST(HertzContact, SurfacesMeetInsideTheWheelRailPatch) {
+  expect_hertz_surfaces_meet(nominal_wheel_rail_radii(), 6e4);
+}
+
+TEST(HertzContact, SurfacesMeetInsideAnElongatedPatch) {
+  expect_hertz_surfaces_meet(
+      {.wheel_rolling = 0.46, .wheel_transverse = -0.5, .rail_rolling = inf, .rail_transverse = 0.08}, 1e5);
+}
+
+// Sphere on a plane: K_H = (4/3) E* sqrt(R) exactly (the e = 0 branch); a nearly round patch from the
+// bisection agrees to the size of its asphericity (1e-6).
+TEST(HertzContact, SphereOnPlaneClosedForm) {
+  const double radius = 0.46;
+  const HertzContact sphere({radius, radius, inf, inf}, steel_modulus, steel_poisson);
+  EXPECT_EQ(sphere.eccentricity(), 0.0);
+  EXPECT_NEAR(sphere.hertz_constant(), 4.0 / 3.0 * contact_modulus() * std::sqrt(radius),
+              1e-12 * sphere.hertz_constant());
+  const HertzContact nearly({radius, radius * (1.0 + 1e-6), inf, inf}, steel_modulus, steel_poisson);
+  EXPECT_GT(nearly.eccentricity(), 0.0);
+  EXPECT_NEAR(nearly.hertz_constant(), sphere.hertz_constant(), 2e-6 * sphere.hertz_constant());
+}
+
+TEST(HertzContact, ForceLawLossOfContactAndLinearisation) {
+  const HertzContact contact(nominal_wheel_rail_radii(), steel_modulus, steel_poisson);
+  // The textbook wheel/rail value for R_wheel = 0.46 m on a 0.3 m crown is ~9.4e10 N/m^1.5.
+  EXPECT_NEAR(contact.hertz_constant(), 9.4e10, 0.05e10);
+  const double approach = contact.approach(6e4);
+  EXPECT_NEAR(contact.force(approach), 6e4, 1e-9 * 6e4);
+  EXPECT_EQ(contact.force(-1e-9), 0.0);
+  EXPECT_EQ(contact.force(0.0), 0.0);
+  const double h = 1e-6 * approach;  // central difference: error ~ h² F''' / 6, 1e-12 relative
+  const double slope = (contact.force(approach + h) - contact.force(approach - h)) / (2.0 * h);
+  EXPECT_NEAR(contact.linearised_stiffness(6e4), slope, 1e-7 * slope);
+  EXPECT_THROW(HertzContact({0.46, 0.3, inf, -0.3}, steel_modulus, steel_poisson), InputError);
+  EXPECT_THROW(HertzContact(0.0), InputError);
+  EXPECT_THROW(HertzContact(9e10).patch(6e4), InputError);
+}
+
+// --- the rigid wheel on a small modal rail ---
+
+// Three M-normalised vertical modes (ω_r, ζ_r, φ_r at the contact) and an optional residual flexibility R:
+// the load column is a unit downward force (−φ), the output the upward contact displacement.
+struct ModalRail {
+  Eigen::Vector3d frequency_hz{300.0, 800.0, 2000.0};
+  Eigen::Vector3d zeta{0.05, 0.05, 0.05};
+  Eigen::Vector3d shape{0.1, 0.08, 0.05};  // 1/sqrt(kg)
+  double residual_flexibility = 1e-10;     // m/N
+  DenseSecondOrderSystem system() const {
+    const Eigen::Vector3d omega = 2.0 * pi * frequency_hz;
+    return DenseSecondOrderSystem(MatrixXd(), (2.0 * zeta.cwiseProduct(omega)).asDiagonal().toDenseMatrix(),
+                                  omega.cwiseAbs2().asDiagonal().toDenseMatrix(), -shape, shape.transpose(),
+                                  MatrixXd::Constant(1, 1, -residual_flexibility));
+  }
+  // Upward displacement per upward force at the contact.
+  std::complex<double> receptance(double w) const {
+    std::complex<double> sum = residual_flexibility;
+    for (int r = 0; r < 3; ++r) {
+      const double omega = 2.0 * pi * frequency_hz(r);
+      sum += shape(r) * shape(r) / std::complex<double>(omega * omega - w * w, 2.0 * zeta(r) * omega * w);
+    }
+    return sum;
+  }
+};
+
+// Small roughness r0 sin Ωt: the steady force amplitude is k r0 / (1 + k (α_rail + α_wheel)), α_wheel =
+// −1/(m Ω²), k = dF/dδ at the preload, the closed form of the linearised interaction. The time solution
+// has the FOH force-interpolation error ~(Ωh)²/12 = 2e-5 and the Hertz non-linearity ~(r0/δ̄)² on the
+// fundamental (r0/δ̄ = 1.4e-4); the transients have decayed by e^-12 at the fit. Measured 3.3e-5; hence 1e-4.
+TEST(WheelOnRail, SteadyForceMatchesTheLinearisedReceptance) {
+  const ModalRail rail;
+  const DenseSecondOrderSystem system = rail.system();
+  const HertzContact contact(nominal_wheel_rail_radii(), steel_modulus, steel_poisson);
+  const RigidWheel wheel;
+  const double r0 = 1e-8, frequency = 500.0, w = 2.0 * pi * frequency, step = 5e-6, duration = 0.25;
+  const auto roughness = [&](double t) { return r0 * std::sin(w * t); };
+  const InteractionResult result =
+      simulate_wheel_on_rail(system, 0, contact, wheel, roughness, duration, step);
+  ASSERT_EQ(result.time.size(), 50001);
+  EXPECT_EQ(result.lost_contact_steps, 0);
+  // Least-squares fit of F − P = c cos Ωt + s sin Ωt over the last 0.05 s (25 periods: orthogonal).
+  double c = 0.0, s = 0.0;
+  const Eigen::Index first = result.time.size() - 10000;
+  for (Eigen::Index i = first; i < result.time.size(); ++i) {
+    const double dynamic = result.contact_force(i) - wheel.preload, t = result.time(i);
+    c += dynamic * std::cos(w * t), s += dynamic * std::sin(w * t);
+  }
+  const std::complex<double> simulated = 2.0 * std::complex<double>(s, c) / 10000.0;  // F/ (r0 e^{iΩt})
+  const double k = contact.linearised_stiffness(wheel.preload);
+  const std::complex<double> wheel_receptance = -1.0 / (wheel.mass * w * w);
+  const std::complex<double> expected = k * r0 / (1.0 + k * (rail.receptance(w) + wheel_receptance));
+  EXPECT_NEAR(std::abs(simulated - expected), 0.0, 1e-4 * std::abs(expected))
+      << "simulated " << simulated << ", linearised " << expected;
+}
+
+// A 1 mm drop in the running surface: the wheel leaves the rail and falls freely (m ü = −P, exactly
+// integrated: second differences of u are −P h²/m to round-off), then lands and rebounds.
+TEST(WheelOnRail, LossOfContactIsFreeFlight) {
+  const ModalRail rail;
+  const DenseSecondOrderSystem system = rail.system();
+  const HertzContact contact(nominal_wheel_rail_radii(), steel_modulus, steel_poisson);
+  const RigidWheel wheel;
+  const double step = 5e-6;
+  const auto roughness = [](double t) { return t < 0.01 ? 0.0 : -1e-3; };
+  const InteractionResult result = simulate_wheel_on_rail(system, 0, contact, wheel, roughness, 0.05, step);
+  EXPECT_GT(result.lost_contact_steps, 100);
+  Eigen::Index flight = 0;
+  for (Eigen::Index i = 1; i + 1 < result.time.size(); ++i) {
+    if (result.contact_force(i - 1) != 0.0 || result.contact_force(i) != 0.0 ||
+        result.contact_force(i + 1) != 0.0)
+      continue;
+    const double second_difference = result.wheel_displacement(i + 1) - 2.0 * result.wheel_displacement(i) +
+                                     result.wheel_displacement(i - 1);
+    // u ~ 1e-3 m, so the round-off of the difference is ~1e-18 m against P h²/m = 2.2e-6 m.
+    EXPECT_NEAR(second_difference, -wheel.preload * step * step / wheel.mass, 1e-15);
+    EXPECT_LT(result.approach(i), 0.0);
+    ++flight;
+  }
+  EXPECT_GT(flight, 100);
+  const Eigen::Index take_off = 2000 + 1;  // the drop at t = 0.01 s is sample 2000
+  EXPECT_EQ(result.contact_force(take_off), 0.0);
+  Eigen::Index landing = take_off;
+  while (landing < result.time.size() && result.contact_force(landing) == 0.0) ++landing;
+  // Free fall through the drop less the static approach and the rail's rebound: t = sqrt(2 d m / P) ≈ 4.8 ms.
+  EXPECT_NEAR(result.time(landing) - 0.01, std::sqrt(2.0 * 1e-3 * wheel.mass / wheel.preload), 1e-3)
+      << "the wheel must land again";
+  EXPECT_GT(result.contact_force.maxCoeff(), 2.0 * wheel.preload) << "landing impact";
+}
+
+TEST(WheelOnRail, RejectsBadInput) {
+  const DenseSecondOrderSystem system = ModalRail{}.system();
+  const HertzContact contact(9.4e10);
+  const auto flat = [](double) { return 0.0; };
+  EXPECT_THROW(simulate_wheel_on_rail(system, 1, contact, RigidWheel{}, flat, 0.01, 5e-6), InputError);
+  EXPECT_THROW(simulate_wheel_on_rail(system, 0, contact, RigidWheel{0.0, 6e4}, flat, 0.01, 5e-6),
+               InputError);
+  EXPECT_THROW(simulate_wheel_on_rail(system, 0, contact, RigidWheel{}, flat, -1.0, 5e-6), InputError);
+}
+
+}  // namespace
+}  // namespace railmodal::solver
