@@ -112,7 +112,7 @@ rail: $(RAIL)/summary.json
 # The rail study (cases/rail-study.mk): roughness, the contact force of a rigid wheel on all stored modes,
 # then every scheme on the first m modes (+ static correction) for each m of STUDY_MODES under that force.
 STUDY := $(RAIL)/study
-STUDY_LARGEST := $(lastword $(sort $(STUDY_MODES)))
+STUDY_LARGEST := $(shell printf "%s\n" $(STUDY_MODES) | sort -n | tail -n 1)
 $(STUDY)/rail.roughness.h5: $(BIN)/railmodal-roughness \
                             $(call args_file,$(STUDY)/args/roughness,$(RAIL_LENGTH) $(RAIL_SPEED) $(STUDY_STEP) $(STUDY_SEED))
 	$< --length $(RAIL_LENGTH) --speed $(RAIL_SPEED) --time-step $(STUDY_STEP) --seed $(STUDY_SEED) \
