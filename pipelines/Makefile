@@ -110,7 +110,7 @@ $(RAIL)/summary.json: $(PIPE)/plot/rail_summary.py $(RAIL)/rail.modes.h5 $(RAIL)
 rail: $(RAIL)/summary.json
 
 # The rail study (cases/rail-study.mk): roughness, the contact force of a rigid wheel on all stored modes,
-# then every scheme on the first m modes (+ static correction) for each m of STUDY_MODES under that force.
+# then every scheme on the first m modes (+ STUDY_STATIC) for each m of STUDY_MODES under that force.
 STUDY := $(RAIL)/study
 STUDY_LARGEST := $(shell printf "%s\n" $(STUDY_MODES) | sort -n | tail -n 1)
 $(STUDY)/rail.roughness.h5: $(BIN)/railmodal-roughness \
@@ -136,9 +136,9 @@ STUDY_SCHEME_rk-tight      := --scheme dormand-prince --rel-tol 1e-9 --abs-tol 1
 # $(call study_run,name,modes,scheme,scenario); one thread per run: make -j spreads the runs over the cores.
 define study_run
 $(STUDY)/$1.result.h5: $(BIN)/railmodal-solve $(STUDY)/$4.toml $(STUDY)/contact.h5 $(RAIL)/rail.modes.h5 \
-                       $(RAIL)/rail.static.h5 $$(call args_file,$(STUDY)/args/$1,$2 $(STUDY_SCHEME_$3))
+                       $(RAIL)/rail.static.h5 $$(call args_file,$(STUDY)/args/$1,$2 $(STUDY_STATIC) $(STUDY_SCHEME_$3))
 	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $$< --scenario $(STUDY)/$4.toml --modes-file $(RAIL)/rail.modes.h5 \
-	   --modes $2 --static $(RAIL)/rail.static.h5 $(STUDY_SCHEME_$3) --overwrite --quiet -o $$@
+	   --modes $2 $(STUDY_STATIC) $(STUDY_SCHEME_$3) --overwrite --quiet -o $$@
 endef
 $(foreach m,$(STUDY_MODES),$(foreach s,$(STUDY_SCHEMES),$(eval $(call study_run,m$m.$s,$m,$s,study))))
 $(eval $(call study_run,check.decoupled-foh,$(STUDY_LARGEST),decoupled-foh,check))

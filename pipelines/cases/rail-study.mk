@@ -12,6 +12,9 @@ STUDY_WHEEL_MASS := 687.5
 STUDY_PRELOAD := 60e3
 STUDY_FORCE_ARGS = --speed $(RAIL_SPEED) --time-step $(STUDY_STEP) --duration $(STUDY_DURATION) \
                    --wheel-mass $(STUDY_WHEEL_MASS) --preload $(STUDY_PRELOAD)
+# The static correction of the runs (docs/formulation.md §5.3: derived for each m from the one artifact);
+# empty: modes alone.
+STUDY_STATIC = --static $(RAIL)/rail.static.h5
 # Schemes of the sweep, each run an independent make target (make -j runs them side by side).
 STUDY_SCHEMES := decoupled-zoh decoupled-foh newmark ode45
 # The accuracy check of the reference (decoupled FOH at the largest m, exact for the piecewise-linear force):

@@ -6,10 +6,12 @@ reference check pair check.decoupled-foh / check.rk-tight. The reference solutio
 largest m: for the prescribed force, linear between its samples, it is exact up to round-off, and the check
 pair shows it against a tight-tolerance Dormand-Prince solution. The discrepancy of a run is
 ||u - u_ref||_2 / ||u_ref||_2 of the vertical contact displacement (z, the loaded direction) over the
-whole series (formulation §4).
+whole series (formulation §4). Against the largest-m reference it holds both the truncation error and the
+scheme's own time-discretisation error; `time_discrepancy`, against decoupled FOH at the same m, holds the
+latter alone (zero for decoupled FOH itself, which is exact for this force).
 
 Writes the CSV (-o; one row per run: scheme, modes, wall_s, setup_s, stepping_s, steps, rejected_steps,
-load_evaluations, discrepancy), study.json (the headline figures) and four figures next to it:
+load_evaluations, discrepancy, time_discrepancy), study.json (the headline figures) and four figures next to it:
 study_time_series.png (the schemes over the first 0.2 s at the largest m), study_modes_wall.png (a),
 study_modes_discrepancy.png (b), study_wall_discrepancy.png (c).
 """
@@ -102,7 +104,8 @@ def main():
         rows.append({"scheme": scheme, "modes": m, "wall_s": run["setup_s"] + run["stepping_s"],
                      "setup_s": run["setup_s"], "stepping_s": run["stepping_s"], "steps": run["steps"],
                      "rejected_steps": run["rejected_steps"], "load_evaluations": run["load_evaluations"],
-                     "discrepancy": discrepancy(run["u"], reference)})
+                     "discrepancy": discrepancy(run["u"], reference),
+                     "time_discrepancy": discrepancy(run["u"], runs[("decoupled-foh", m)]["u"])})
     tmp = args.output + ".tmp"
     with open(tmp, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -122,8 +125,9 @@ def main():
         "at_largest_modes": at_largest,
         "newmark_over_decoupled_foh_stepping": at_largest["newmark"]["stepping_s"] / at_largest["decoupled-foh"]["stepping_s"]
         if "newmark" in at_largest else None,
-        "decoupled_foh_not_above_newmark_at_every_m": all(
-            by[("decoupled-foh", m)]["discrepancy"] <= by[("newmark", m)]["discrepancy"] for m in modes)
+        # At m < largest both carry the same truncation error, which their time errors shift either way.
+        "decoupled_foh_discrepancy_not_above_newmark": {
+            str(m): by[("decoupled-foh", m)]["discrepancy"] <= by[("newmark", m)]["discrepancy"] for m in modes}
         if "newmark" in args.schemes else None,
     }
     with open(os.path.join(args.dir, "study.json.tmp"), "w") as f:
@@ -131,8 +135,9 @@ def main():
     os.replace(os.path.join(args.dir, "study.json.tmp"), os.path.join(args.dir, "study.json"))
 
     def series(x_key, y_key):
-        return {s: ([by[(s, m)][x_key] for m in modes], [max(by[(s, m)][y_key], 1e-17) for m in modes])
-                for s in args.schemes}
+        """Per scheme the (x, y) of its runs; the reference run itself (discrepancy 0) has no point on a log axis."""
+        kept = {s: [m for m in modes if y_key != "discrepancy" or by[(s, m)][y_key] > 0] for s in args.schemes}
+        return {s: ([by[(s, m)][x_key] for m in kept[s]], [by[(s, m)][y_key] for m in kept[s]]) for s in args.schemes}
 
     d = args.dir
     figure(os.path.join(d, "study_modes_wall.png"), "number of modes", "wall time, set-up + stepping (s)",

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "solver/integrators.hpp"
+#include "solver/wheel_rail_interaction.hpp"
 #include "solver_test_support.hpp"
 
 extern "C" {
@@ -113,6 +114,30 @@ TEST(Allocation, SteppingLoopsDoNotAllocate) {
       expect_no_allocation_per_step(integrate);
     }
   }
+}
+
+// The wheel/rail interaction's loop (the contact-force generator): its series are sized up front, so
+// 0.02 s and 0.04 s of rolling allocate equally often.
+TEST(Allocation, WheelOnRailLoopDoesNotAllocate) {
+  const DenseSecondOrderSystem rail(MatrixXd(), MatrixXd::Identity(2, 2) * 30.0,
+                                    MatrixXd::Identity(2, 2) * 4e6, -MatrixXd::Constant(2, 1, 0.1),
+                                    MatrixXd::Constant(1, 2, 0.1), MatrixXd::Constant(1, 1, -1e-10));
+  const HertzContact contact(9.4e10);
+  const auto roughness = [](double t) { return 1e-6 * std::sin(3000.0 * t); };
+  const auto allocations = [&](double duration) {
+    const long before = allocation_count.load();
+    const InteractionResult result =
+        simulate_wheel_on_rail(rail, 0, contact, RigidWheel{}, roughness, duration, 5e-6);
+    EXPECT_GT(result.time.size(), 1000);
+    return allocation_count.load() - before;
+  };
+  allocations(0.01);  // warm-up (LAPACK buffers)
+  long shorter = std::numeric_limits<long>::max(), longer = shorter;
+  for (int run = 0; run < 3; ++run) {  // the fewest of three, as above
+    shorter = std::min(shorter, allocations(0.02));
+    longer = std::min(longer, allocations(0.04));
+  }
+  EXPECT_EQ(shorter, longer);
 }
 
 }  // namespace

@@ -15,11 +15,11 @@ namespace {
 
 class RailPipelineTest : public ScratchDirTest {
  protected:
-  // `make -s -C pipelines <flags> rail` into the scratch directory; its standard output is returned.
-  std::string make(const std::string& flags) const {
+  // `make -s -C pipelines <flags> <target>` into the scratch directory; its standard output is returned.
+  std::string make(const std::string& flags, const std::string& target = "rail") const {
     const std::filesystem::path build = std::filesystem::path(RAILMODAL_BIN_DIR).parent_path();
     const ToolRun run = run_command("make -s -C " + std::string(RAILMODAL_SOURCE_DIR) + "/pipelines " +
-                                        flags + " rail BUILD_DIR=" + build.string() +
+                                        flags + " " + target + " BUILD_DIR=" + build.string() +
                                         " OUT=" + file("runs").string() + " > " + file("make.out").string(),
                                     file("make.log"));
     status_ = run.status;
@@ -91,6 +91,30 @@ TEST_F(RailPipelineTest, ReRunsOnlyTheStagesAChangedVariableAffects) {
   position(from_modes, "railmodal-static");
   for (const char* unaffected : {"railmodal-mesh-rail", "railmodal-assemble"})
     EXPECT_EQ(from_modes.find(unaffected), std::string::npos) << unaffected << " re-run:\n" << from_modes;
+}
+
+// make rail-study: roughness and contact force once, then one independent run per mode count and scheme
+// (so make -j spreads them), the reference check at the largest m (numerically largest, not the last
+// in lexical order), and the table from all of them.
+TEST_F(RailPipelineTest, PlansTheStudySweep) {
+  const std::string plan = make("-n STUDY_MODES=\"120 40 80\"", "rail-study");
+  const std::string dir = file("runs/rail-quick-uic60/study").string();
+  const std::size_t roughness =
+      position(plan, "railmodal-roughness --length 42 --speed 83.333333333333 --time-step 5e-6");
+  const std::size_t force = position(plan, "railmodal-contact-force");
+  EXPECT_LT(position(plan, "railmodal-static"), force);
+  EXPECT_LT(roughness, force);
+  for (const std::string m : {"40", "80", "120"}) {
+    position(plan,
+             "--modes " + m + " --static " + file("runs/rail-quick-uic60").string() + "/rail.static.h5");
+    for (const std::string scheme : {"decoupled-zoh", "decoupled-foh", "newmark", "ode45"})
+      position(plan, dir + "/m" + m + "." + scheme + ".result.h5");
+  }
+  position(plan, "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1");
+  position(plan, dir + "/check.toml --modes-file " + file("runs/rail-quick-uic60").string() +
+                     "/rail.modes.h5 --modes 120 --static");
+  const std::size_t table = position(plan, "rail_study.py --dir " + dir + " --modes 120 40 80");
+  EXPECT_LT(force, table);
 }
 
 }  // namespace

@@ -137,27 +137,43 @@ TEST_F(SolveToolTest, PrescribedContactForceReproducesTheInteraction) {
   write_scenario("series.toml",
                  "speed = 50\n[load]\ntype = \"series\"\nfile = \"b.contact.h5\"\ndirection = [-1.0]\n"
                  "[time]\nend = 0.02\nstep = 1e-5\n");
-  const ToolRun solved = run(solve("series.toml",
-                                   "--modes-file " + modes_file() + " --modes 10 --static " + dir +
-                                       "b.static.h5 --scheme decoupled --hold foh",
-                                   "series.h5"));
-  ASSERT_EQ(solved.status, 0) << solved.errors;
-  const io::ArtifactReader result(file("series.h5"), "railmodal.result", 1, 1);
-  const Eigen::VectorXd w = result.read_matrix("contact/displacement").row(0).transpose();
+  // The contact displacement of railmodal-solve under the series, 10 modes + correction, with `scheme`.
+  const auto solve_series = [&](const std::string& scheme, const std::string& out) {
+    const ToolRun solved = run(
+        solve("series.toml",
+              "--modes-file " + modes_file() + " --modes 10 --static " + dir + "b.static.h5 " + scheme, out));
+    EXPECT_EQ(solved.status, 0) << solved.errors;
+    const io::ArtifactReader result(file(out), "railmodal.result", 1, 1);
+    EXPECT_EQ(result.header().inputs.size(), 4u);  // scenario, static, modes, contact force
+    return Eigen::VectorXd(result.read_matrix("contact/displacement").row(0).transpose());
+  };
+  const Eigen::VectorXd w = solve_series("--scheme decoupled --hold foh", "foh.h5");
   EXPECT_LT((w - rail).norm(), 1e-12 * rail.norm());  // measured 2e-15
-  EXPECT_EQ(result.header().inputs.size(), 4u);  // scenario, static, modes, contact force
 
   // Newmark at the same step agrees to its (ωh)² error on the resolved modes, far from round-off.
-  ASSERT_EQ(run(solve("series.toml",
-                      "--modes-file " + modes_file() + " --modes 10 --static " + dir +
-                          "b.static.h5 --scheme newmark",
-                      "newmark.h5"))
-                .status,
-            0);
-  const io::ArtifactReader newmark(file("newmark.h5"), "railmodal.result", 1, 1);
-  const Eigen::VectorXd w_newmark = newmark.read_matrix("contact/displacement").row(0).transpose();
+  const Eigen::VectorXd w_newmark = solve_series("--scheme newmark", "newmark.h5");
   EXPECT_LT((w_newmark - rail).norm(), 1e-3 * rail.norm());  // measured 1.4e-4
   EXPECT_GT((w_newmark - rail).norm(), 1e-9 * rail.norm());
+  // Dormand-Prince at a tight tolerance on the interpolated force converges onto the FOH solution.
+  const Eigen::VectorXd w_rk =
+      solve_series("--scheme dormand-prince --rel-tol 1e-9 --abs-tol 1e-15", "rk.h5");
+  EXPECT_LT((w_rk - rail).norm(), 1e-6 * rail.norm());
+}
+
+// Truncation: the first 10 of 40 stored modes give the run of a 10-mode artifact (the reduced model of m
+// modes is the leading block of what is stored, eq. 2.8), to round-off.
+TEST_F(SolveToolTest, TruncatedModesEqualFewerComputedModes) {
+  ASSERT_EQ(run(tool("railmodal-eigs") + " --fe " + file("b.fe.h5").string() + " --modes 10 -o " +
+                file("b10.modes.h5").string())
+                .status,
+            0);
+  ASSERT_EQ(run(solve("s.toml", "--modes-file " + modes_file() + " --modes 10", "of40.h5")).status, 0);
+  ASSERT_EQ(run(solve("s.toml", "--modes-file " + file("b10.modes.h5").string(), "of10.h5")).status, 0);
+  const Eigen::MatrixXd of40 =
+      io::ArtifactReader(file("of40.h5"), "railmodal.result", 1, 1).read_matrix("contact/displacement");
+  const Eigen::MatrixXd of10 =
+      io::ArtifactReader(file("of10.h5"), "railmodal.result", 1, 1).read_matrix("contact/displacement");
+  EXPECT_LT((of40 - of10).norm(), 1e-10 * of10.norm());
 }
 
 TEST_F(SolveToolTest, NamesTheSeriesFileAndDirection) {
