@@ -74,14 +74,15 @@ InteractionResult simulate_wheel_on_rail(const SecondOrderSystem& rail, Index ve
   // 2. Static equilibrium at t = 0 (6.6): rail at rest in increments, F = P, u_w = r(0).
   VectorXd f_now = VectorXd::Zero(1), f_next(1), y(rail.output_count());
   stepper.start(basis, VectorXd::Zero(2 * rail.size()), f_now);
-  WheelState u{roughness(0.0), 0.0, 0.0};
+  const double r0 = roughness(0.0);
+  WheelState u{r0, 0.0, 0.0};
   auto record = [&](Index i, double t, double force, double approach, double rail_displacement, double r) {
     result.time(i) = t, result.contact_force(i) = force, result.approach(i) = approach;
     result.wheel_displacement(i) = u.displacement, result.rail_displacement(i) = rail_displacement;
     result.roughness(i) = r;
     result.lost_contact_steps += force == 0.0;
   };
-  record(0, 0.0, wheel.preload, result.static_approach, 0.0, u.displacement);
+  record(0, 0.0, wheel.preload, result.static_approach, 0.0, r0);
   result.setup_seconds = clock.lap();
 
   // 3. Every step: advance without the end load, solve the contact at t + h, add the load (6.9–6.10).
