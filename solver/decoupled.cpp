@@ -25,7 +25,7 @@ IntegrationResult integrate_decoupled(const SecondOrderSystem& system, const Loa
   OutputRecorder recorder(system, out.samples);
   VectorXd f_now(system.load_count()), f_next(system.load_count());
   load_at(0.0, f_now);
-  stepper.start(basis, x0, f_now);
+  stepper.start(basis, x0);
   const auto write = [&](auto& column) { stepper.write_output(column); };
   recorder.record(0.0, f_now, write);
   const double setup_seconds = clock.lap();

@@ -58,66 +58,61 @@ StateSpaceBasis decoupled_basis(const SecondOrderSystem& system, const Decoupled
 }
 
 DecoupledStepper::DecoupledStepper(const StateSpaceBasis& basis, const SecondOrderSystem& system, double h,
-                                   LoadHold hold) {
+                                   LoadHold hold)
+    : first_order_(hold == LoadHold::first_order) {
   const Index n = system.size(), k = basis.eigenvalues().size(), nb = basis.block_matrix().rows();
   const MatrixXd load_accelerations = system.mass_inverse_load();  // M^-1 B: the lower half of 𝔹 (4.2)
-  modal_load_ = basis.left().rightCols(n) * load_accelerations;    // W 𝔹 (4.6)
+  const MatrixXcd modal_load = basis.left().rightCols(n) * load_accelerations;  // W 𝔹 (4.6)
   modal_output_t_ =
       interleaved_output_transposed(system.output_rows() * basis.right().topRows(n) *
                                     basis.weights().matrix().cast<Complex>().asDiagonal());  // (4.13)
   growth_.resize(k);
-  weight_now_.resize(k);
-  weight_next_.resize(k);
+  Eigen::VectorXcd weight_now(k), weight_next(k);
   for (Index j = 0; j < k; ++j) {
     const PhiValues phi = phi_functions(basis.eigenvalues()(j) * h);
     growth_(j) = phi.exp;
-    weight_now_(j) = hold == LoadHold::zero_order ? h * phi.phi1 : h * (phi.phi1 - phi.phi2);
-    weight_next_(j) = hold == LoadHold::zero_order ? 0.0 : h * phi.phi2;
+    weight_now(j) = first_order_ ? h * (phi.phi1 - phi.phi2) : h * phi.phi1;
+    weight_next(j) = first_order_ ? h * phi.phi2 : 0.0;
   }
+  load_now_ = weight_now.asDiagonal() * modal_load;
+  load_next_ = weight_next.asDiagonal() * modal_load;
   set_block(basis.block_matrix(), basis.block_left().rightCols(n) * load_accelerations, h, hold);
   block_output_t_ = (system.output_rows() * basis.block_right().topRows(n)).transpose();
   s_.resize(k);
-  load_now_.resize(k);
-  load_next_.resize(k);
   block_state_.resize(nb);
   block_scratch_.resize(nb);
   end_load_feedthrough_ = feedthrough();
 }
 
-void DecoupledStepper::start(const StateSpaceBasis& basis, const VectorXd& x0, const VectorXd& f0) {
+void DecoupledStepper::start(const StateSpaceBasis& basis, const VectorXd& x0) {
   s_ = (basis.left() * x0).array();
   block_state_.noalias() = basis.block_left() * x0;
-  real(load_now_).noalias() = real_view(modal_load_) * f0;
 }
 
 void DecoupledStepper::step(const VectorXd& f_now, const VectorXd& f_next) {
-  real(load_next_).noalias() = real_view(modal_load_) * f_next;
-  s_ = growth_ * s_ + weight_now_ * load_now_ + weight_next_ * load_next_;  // (4.7)/(4.8)
-  load_now_.swap(load_next_);
-  block_scratch_.noalias() = block_growth_ * block_state_;  // (4.12)
-  block_scratch_.noalias() += block_now_ * f_now;
-  block_scratch_.noalias() += block_next_ * f_next;
-  block_state_.swap(block_scratch_);
+  advance_without_end_load(f_now);
+  add_end_load(f_next);
 }
 
+// (4.7)/(4.8) without the f(t + h) term; the load products are real ones on the interleaved (re, im) view.
 void DecoupledStepper::advance_without_end_load(const VectorXd& f_now) {
-  s_ = growth_ * s_ + weight_now_ * load_now_;
-  block_scratch_.noalias() = block_growth_ * block_state_;
+  s_ *= growth_;
+  real(s_).noalias() += real_view(load_now_) * f_now;
+  block_scratch_.noalias() = block_growth_ * block_state_;  // (4.12)
   block_scratch_.noalias() += block_now_ * f_now;
   block_state_.swap(block_scratch_);
 }
 
 void DecoupledStepper::add_end_load(const VectorXd& f_next) {
-  real(load_now_).noalias() = real_view(modal_load_) * f_next;  // the next step's "now"
-  s_ += weight_next_ * load_now_;
+  if (!first_order_) return;
+  real(s_).noalias() += real_view(load_next_) * f_next;
   block_state_.noalias() += block_next_ * f_next;
 }
 
 MatrixXd DecoupledStepper::feedthrough() const {
-  MatrixXd d(block_output_t_.cols(), modal_load_.cols());
-  ArrayXcd column;
-  for (Index j = 0; j < modal_load_.cols(); ++j) {
-    column = weight_next_ * modal_load_.col(j).array();
+  MatrixXd d(block_output_t_.cols(), load_next_.cols());
+  for (Index j = 0; j < load_next_.cols(); ++j) {
+    const ArrayXcd column = load_next_.col(j).array();
     d.col(j) = modal_output_t_.transpose() * real(column) + block_output_t_.transpose() * block_next_.col(j);
   }
   return d;

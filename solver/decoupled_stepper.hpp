@@ -12,13 +12,15 @@ namespace railmodal::solver {
 StateSpaceBasis decoupled_basis(const SecondOrderSystem& system, const DecoupledOptions& options);
 
 // One step of (4.7)/(4.8) for every decoupled coordinate and for the exact block, with everything the
-// loop needs precomputed: O(k nl) per step and O(ny k) per output sample, no allocation.
+// loop needs precomputed: the load weights folded into the load map (P_now = diag(h(φ1 − φ2)) W𝔹,
+// P_next = diag(h φ2) W𝔹; ZOH: h φ1 and none), so a step is s ← e^{λh} s + P_now f(t) + P_next f(t+h):
+// O(k nl) per step and O(ny k) per output sample, no allocation.
 class DecoupledStepper {
  public:
   DecoupledStepper(const StateSpaceBasis& basis, const SecondOrderSystem& system, double h, LoadHold hold);
 
-  // s = W x0, s_b = W_b x0 (4.5), with the load f0 at the start.
-  void start(const StateSpaceBasis& basis, const VectorXd& x0, const VectorXd& f0);
+  // s = W x0, s_b = W_b x0 (4.5).
+  void start(const StateSpaceBasis& basis, const VectorXd& x0);
   // From t to t + h under the load f_now at t and f_next at t + h.
   void step(const VectorXd& f_now, const VectorXd& f_next);
 
@@ -49,9 +51,10 @@ class DecoupledStepper {
   void set_block(const MatrixXd& t, const MatrixXd& block_load, double h, LoadHold hold);
   MatrixXd feedthrough() const;
 
-  Eigen::MatrixXcd modal_load_;
+  Eigen::MatrixXcd load_now_, load_next_;  // P_now, P_next: k x nl
+  bool first_order_ = true;                // P_next ≠ 0
   MatrixXd modal_output_t_, block_output_t_;
-  ArrayXcd growth_, weight_now_, weight_next_, s_, load_now_, load_next_;
+  ArrayXcd growth_, s_;
   MatrixXd block_growth_, block_now_, block_next_;
   VectorXd block_state_, block_scratch_;
   MatrixXd end_load_feedthrough_;

@@ -73,7 +73,7 @@ InteractionResult simulate_wheel_on_rail(const SecondOrderSystem& rail, Index ve
 
   // 2. Static equilibrium at t = 0 (6.6): rail at rest in increments, F = P, u_w = r(0).
   VectorXd f_now = VectorXd::Zero(1), f_next(1), y(rail.output_count());
-  stepper.start(basis, VectorXd::Zero(2 * rail.size()), f_now);
+  stepper.start(basis, VectorXd::Zero(2 * rail.size()));
   const double r0 = roughness(0.0);
   WheelState u{r0, 0.0, 0.0};
   auto record = [&](Index i, double t, double force, double approach, double rail_displacement, double r) {
