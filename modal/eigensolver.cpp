@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "common/error.hpp"
 #include "common/log.hpp"
@@ -31,6 +32,50 @@ void require_symmetric(const Eigen::SparseMatrix<double>& a, const char* solver,
 }
 
 namespace {
+
+using Sparse = Eigen::SparseMatrix<double>;
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+constexpr Eigen::Index kChunk = 64;  // columns of Φ per pass over a sparse matrix (80 MB for the paper rail)
+
+enum class Symmetry { general, symmetric, skew };
+
+// Aᵀ = A or Aᵀ = −A to round-off (the threshold of require_symmetric).
+Symmetry symmetry_of(const Sparse& a) {
+  const Sparse at = a.transpose();
+  const double round_off = 1e-12 * one_norm(a);
+  if (one_norm(a - at) <= round_off) return Symmetry::symmetric;
+  if (one_norm(a + at) <= round_off) return Symmetry::skew;
+  return Symmetry::general;
+}
+
+// A X, X row-major: for Aᵀ = ±A, A's CSC arrays read as CSR are ±A, whose product Eigen splits by rows
+// between its OpenMP threads; otherwise the column-major product, one pass over A, serial.
+RowMajorMatrix times(const Sparse& a, Symmetry symmetry, const RowMajorMatrix& x) {
+  if (symmetry == Symmetry::general || !a.isCompressed()) return a * x;
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> transposed(
+      a.cols(), a.rows(), a.nonZeros(), a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr());
+  RowMajorMatrix y = transposed * x;
+  if (symmetry == Symmetry::skew) y = -y;
+  return y;
+}
+
+// ΦᵀAΦ by chunks of Φ's columns; the lower triangle from the upper one for a symmetric or skew A.
+Eigen::MatrixXd project_chunked(const Sparse& a, const Eigen::MatrixXd& phi) {
+  const Symmetry symmetry = symmetry_of(a);
+  const Eigen::Index m = phi.cols();
+  Eigen::MatrixXd projected(m, m);
+  for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
+    const Eigen::Index width = std::min(kChunk, m - begin);
+    const RowMajorMatrix a_phi = times(a, symmetry, phi.middleCols(begin, width));
+    const Eigen::Index rows = symmetry == Symmetry::general ? m : begin + width;
+    projected.block(0, begin, rows, width).noalias() = phi.leftCols(rows).transpose() * a_phi;
+  }
+  if (symmetry != Symmetry::general) {
+    const Eigen::MatrixXd upper = projected.transpose();
+    projected.triangularView<Eigen::StrictlyLower>() = (symmetry == Symmetry::skew ? -1.0 : 1.0) * upper;
+  }
+  return projected;
+}
 
 Eigen::Index selected_count(const Eigen::VectorXd& omega, const ModeSelection& selection) {
   if (selection.count.has_value() == selection.max_frequency_hz.has_value()) {
@@ -83,23 +128,55 @@ EigenPairs DenseEigensolver::lowest_modes(const Eigen::SparseMatrix<double>& sti
   return {omega.head(m), solver.eigenvectors().leftCols(m)};
 }
 
+Eigen::MatrixXd symmetric_times(const Sparse& a, const Eigen::Ref<const Eigen::MatrixXd>& x) {
+  return times(a, Symmetry::symmetric, x);
+}
+
+Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi) {
+  std::vector<bool> used(a.rows(), false);
+  for (Eigen::Index j = 0; j < a.outerSize(); ++j) {
+    for (Sparse::InnerIterator it(a, j); it; ++it) {
+      if (it.value() != 0.0) used[it.row()] = used[j] = true;
+    }
+  }
+  std::vector<Eigen::Index> dofs;
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    if (used[i]) dofs.push_back(i);
+  }
+  if (static_cast<Eigen::Index>(dofs.size()) == a.rows()) return project_chunked(a, phi);
+  // A = Sᵀ A_s S with S the selection of the DOFs A touches: ΦᵀAΦ = (SΦ)ᵀ A_s (SΦ).
+  std::vector<Eigen::Triplet<double>> ones;
+  for (size_t i = 0; i < dofs.size(); ++i) ones.emplace_back(static_cast<Eigen::Index>(i), dofs[i], 1.0);
+  Sparse selection(static_cast<Eigen::Index>(dofs.size()), a.rows());
+  selection.setFromTriplets(ones.begin(), ones.end());
+  const Sparse restricted = selection * a * selection.transpose();
+  return project_chunked(restricted, phi(dofs, Eigen::all));
+}
+
 ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
                          const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes) {
   const double k_norm = one_norm(stiffness), m_norm = one_norm(mass);
-  const Eigen::MatrixXd k_phi = stiffness * modes.shapes;
-  const Eigen::MatrixXd m_phi = mass * modes.shapes;
   ModeQuality quality;
-  if (modes.omega.size() == 0) return quality;
-  quality.relative_residual.resize(modes.omega.size());
-  for (Eigen::Index r = 0; r < modes.omega.size(); ++r) {
-    const double lambda = modes.omega(r) * modes.omega(r);
-    quality.relative_residual(r) = (k_phi.col(r) - lambda * m_phi.col(r)).norm() /
-                                   ((k_norm + lambda * m_norm) * modes.shapes.col(r).norm());
+  const Eigen::Index m = modes.omega.size();
+  if (m == 0) return quality;
+  quality.relative_residual.resize(m);
+  const Symmetry k_symmetry = symmetry_of(stiffness), m_symmetry = symmetry_of(mass);
+  for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
+    const Eigen::Index width = std::min(kChunk, m - begin);
+    const RowMajorMatrix phi = modes.shapes.middleCols(begin, width);
+    const RowMajorMatrix k_phi = times(stiffness, k_symmetry, phi), m_phi = times(mass, m_symmetry, phi);
+    for (Eigen::Index j = 0; j < width; ++j) {
+      const double lambda = modes.omega(begin + j) * modes.omega(begin + j);
+      quality.relative_residual(begin + j) =
+          (k_phi.col(j) - lambda * m_phi.col(j)).norm() / ((k_norm + lambda * m_norm) * phi.col(j).norm());
+    }
+    // ΦᵀMΦ − I on the chunk's columns, above the diagonal only when M is symmetric.
+    const Eigen::Index rows = m_symmetry == Symmetry::general ? m : begin + width;
+    Eigen::MatrixXd gram = modes.shapes.leftCols(rows).transpose() * m_phi;
+    gram.block(begin, 0, width, width).diagonal().array() -= 1.0;
+    quality.orthonormality_error = std::max(quality.orthonormality_error, gram.cwiseAbs().maxCoeff());
   }
   quality.max_relative_residual = quality.relative_residual.maxCoeff();
-  const Eigen::MatrixXd gram = modes.shapes.transpose() * m_phi;
-  quality.orthonormality_error =
-      (gram - Eigen::MatrixXd::Identity(gram.rows(), gram.cols())).cwiseAbs().maxCoeff();
   return quality;
 }
 

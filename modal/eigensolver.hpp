@@ -46,6 +46,17 @@ class DenseEigensolver final : public SymmetricEigensolver {
 double one_norm(const Eigen::SparseMatrix<double>& a);
 void require_symmetric(const Eigen::SparseMatrix<double>& a, const char* solver, const char* name);
 
+// A X for a symmetric sparse A, in one pass over A for all columns of X: X row-major, so that each entry
+// of A updates a contiguous row (the column-major product streams A once per column), and A's CSC
+// arrays read as CSR (Aᵀ = A) let Eigen's OpenMP product split the rows between threads, no copy of A.
+Eigen::MatrixXd symmetric_times(const Eigen::SparseMatrix<double>& a,
+                                const Eigen::Ref<const Eigen::MatrixXd>& x);
+
+// ΦᵀAΦ for a sparse A without an n x m temporary (eq. 2.7): only the DOFs A touches (the bed matrices
+// live on the foot faces), chunks of columns of Φ each multiplied in one pass over A, then one GEMM;
+// only the upper triangle when A is symmetric or skew (the lower by ±): half the flops.
+Eigen::MatrixXd project_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& phi);
+
 // Accuracy of computed modes, measured independently of the solver (eq. 2.7):
 // backward error η_r = ‖K φ − ω² M φ‖ / ((‖K‖ + ω² ‖M‖) ‖φ‖) (1-norms of the
 // matrices, 2-norms of the vectors) and max |ΦᵀMΦ − I|.

@@ -50,15 +50,12 @@ ReducedModel ReducedModel::leading(Eigen::Index m) const {
 
 ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta) {
   const Eigen::MatrixXd& phi = modes.shapes;
-  const auto projected = [&](const SparseMatrix& a) -> Eigen::MatrixXd {
-    return phi.transpose() * (a * phi);
-  };
   return {modes.omega,
           zeta,
-          projected(fe.G),
-          projected(fe.A),
-          projected(fe.Cw),
-          projected(fe.Kcw),
+          project_sparse(fe.G, phi),
+          project_sparse(fe.A, phi),
+          project_sparse(fe.Cw, phi),
+          project_sparse(fe.Kcw, phi),
           rows_at(phi, fe.contact_dofs),
           rows_at(phi, fe.output_dofs),
           fe.contact_dofs,

@@ -5,13 +5,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "modal/block_lanczos.hpp"
 #include "modal/shifted_pencil.hpp"
 
 namespace railmodal::modal {
@@ -23,12 +26,6 @@ using Sparse = Eigen::SparseMatrix<double>;
 double hz(double lambda) {
   return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
 }
-
-// Eigenpairs (λ, φ), λ ascending, φ M-orthonormal.
-struct Pairs {
-  Eigen::VectorXd lambda;
-  Eigen::MatrixXd vectors;
-};
 
 // The `nev` eigenvalues nearest the pencil's shift σ: ARPACK dsaupd/dseupd in
 // shift-invert mode (mode 3), OP = (K − σM)⁻¹M, largest |θ| = 1/|λ − σ| ("LM";
@@ -87,6 +84,9 @@ Pairs nearest_eigenpairs(ShiftedPencil& pencil, a_int nev) {
   return pairs;
 }
 
+// The backend of a run: the nev eigenpairs nearest the pencil's shift (eq. 2.6c or 2.6g).
+using NearestPairs = std::function<Pairs(ShiftedPencil&, Eigen::Index)>;
+
 // One Lanczos run at the shift σ: its modes, the interval they cover and the
 // inertia count at σ that comes with the factorisation the run used. The nev
 // eigenvalues nearest σ are all those within `reach` of it (eq. 2.6c).
@@ -101,9 +101,9 @@ struct Run {
 
 // Run at the pencil's current shift. Fewer than nev converged: only those
 // nearer than the nearest missing one are proven, take half the nearest.
-Run run_at_shift(ShiftedPencil& pencil, Eigen::Index nev) {
+Run run_at_shift(ShiftedPencil& pencil, Eigen::Index nev, const NearestPairs& nearest) {
   nev = std::min(nev, pencil.size() - 1);
-  Run run{pencil.shift(), pencil.negative_pivots(), nearest_eigenpairs(pencil, static_cast<a_int>(nev)), 0.0};
+  Run run{pencil.shift(), pencil.negative_pivots(), nearest(pencil, nev), 0.0};
   if (run.modes.lambda.size() > 0) {
     const Eigen::ArrayXd distance = (run.modes.lambda.array() - run.shift).abs();
     run.reach = run.modes.lambda.size() == nev ? distance.maxCoeff() : 0.5 * distance.minCoeff();
@@ -149,7 +149,7 @@ std::optional<double> slice_boundary(const Pairs& above, double lambda_scale) {
 // corrected from the count (a factorisation is cheaper than a wasted run); nev
 // grown until the nearest set reaches down to `lower` (eq. 2.6c).
 Run next_run(ShiftedPencil& pencil, double lower, Eigen::Index count_lower, const Pairs& previous,
-             Eigen::Index nev, double lambda_scale) {
+             Eigen::Index nev, double lambda_scale, const NearestPairs& nearest) {
   const Eigen::Index size = previous.lambda.size();
   const double spacing = size >= 2 ? (previous.lambda(size - 1) - previous.lambda(size / 2)) /
                                          static_cast<double>(std::max<Eigen::Index>(size - 1 - size / 2, 1))
@@ -165,10 +165,10 @@ Run next_run(ShiftedPencil& pencil, double lower, Eigen::Index count_lower, cons
   }
   Eigen::Index run_nev =
       std::max(nev, static_cast<Eigen::Index>(std::ceil(static_cast<double>(below) / 0.45)));
-  Run run = run_at_shift(pencil, run_nev);
+  Run run = run_at_shift(pencil, run_nev, nearest);
   for (int growth = 0; growth < 3 && run.bottom() > lower && run_nev < pencil.size() - 1; ++growth) {
     run_nev = run_nev * 3 / 2;
-    run = run_at_shift(pencil, run_nev);
+    run = run_at_shift(pencil, run_nev, nearest);
   }
   return run;
 }
@@ -204,7 +204,7 @@ void orthonormalise_clusters(const Sparse& mass, Pairs& modes, double lambda_sca
     }
     auto block = modes.vectors.middleCols(begin, end - begin);
     for (int pass = 0; pass < 2; ++pass) {
-      const Eigen::MatrixXd gram = block.transpose() * (mass * block);
+      const Eigen::MatrixXd gram = block.transpose() * symmetric_times(mass, block);
       const Eigen::LLT<Eigen::MatrixXd> cholesky(gram);
       if (cholesky.info() != Eigen::Success) {
         throw NumericalError(log::cat("slicing eigensolver: the modes of the cluster at ",
@@ -238,6 +238,7 @@ void validate(const Sparse& stiffness, const Sparse& mass, const ModeSelection& 
 
 SlicingEigensolver::SlicingEigensolver(SlicingOptions options) : options_(options) {
   if (options_.modes_per_slice < 1) throw InputError("slicing eigensolver: modes per slice must be positive");
+  if (options_.block_size < 1) throw InputError("slicing eigensolver: the block size must be positive");
 }
 
 EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sparse& mass,
@@ -257,6 +258,12 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   // 1. σ₀ < 0 below every eigenvalue (K − σ₀M is definite even with rigid-body
   //    modes, eq. 2.6e); an eigenvalue below it means K is indefinite.
   ShiftedPencil pencil(stiffness, mass);
+  const NearestPairs nearest = [&](ShiftedPencil& shifted, Eigen::Index nev) {
+    if (options_.lanczos == SlicingOptions::Lanczos::arpack) {
+      return nearest_eigenpairs(shifted, static_cast<a_int>(nev));
+    }
+    return block_nearest_eigenpairs(shifted, mass, nev, {.block_size = options_.block_size});
+  };
   pencil.factorize(-1e-8 * lambda_scale);
   if (pencil.negative_pivots() != 0) {
     throw NumericalError(log::cat("slicing eigensolver: ", pencil.negative_pivots(), " eigenvalues below ",
@@ -271,7 +278,7 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   const Eigen::Index nev = options_.modes_per_slice;
   double lower = pencil.shift();
   Eigen::Index count_lower = 0;
-  Run run = run_at_shift(pencil, nev);
+  Run run = run_at_shift(pencil, nev, nearest);
   std::vector<Pairs> slices;
   Eigen::Index found = 0;
   long long solves_mark = 0;
@@ -303,7 +310,7 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
       }
       log::warn(where, ", inertia ", inertia, "; retrying with nev = ", 2 * run.modes.lambda.size());
       pencil.factorize(run.shift);
-      run = run_at_shift(pencil, 2 * std::max<Eigen::Index>(run.modes.lambda.size(), nev));
+      run = run_at_shift(pencil, 2 * std::max<Eigen::Index>(run.modes.lambda.size(), nev), nearest);
       continue;
     }
     log::info("slice ", index + 1, " [", hz(lower), ", ", hz(*upper), "] Hz, shift ", hz(run.shift),
@@ -315,7 +322,7 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
     if (closing || pencil.negative_pivots() >= n - 1) break;
     lower = *upper;
     count_lower = pencil.negative_pivots();
-    run = next_run(pencil, lower, count_lower, slices.back(), nev, lambda_scale);
+    run = next_run(pencil, lower, count_lower, slices.back(), nev, lambda_scale, nearest);
     ++index, attempt = 0;
   }
   log::info("slicing: ", found, " modes in ", slices.size(), " slices, ", pencil.factorizations(),
@@ -336,7 +343,7 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
     block = slice.vectors;
     slice = Pairs{};  // one copy of the modes at a time
     const auto before = all.vectors.middleCols(offset - previous, previous);
-    if (previous > 0) block -= before * (before.transpose() * (mass * block));
+    if (previous > 0) block -= before * (before.transpose() * symmetric_times(mass, block));
     offset += size;
     previous = size;
   }
@@ -348,7 +355,8 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   if (m > found) {
     throw NumericalError(log::cat("slicing eigensolver: ", found, " modes found, ", m, " requested"));
   }
-  return {all.lambda.head(m).cwiseMax(0.0).cwiseSqrt(), all.vectors.leftCols(m)};
+  all.vectors.conservativeResize(Eigen::NoChange, m);  // in place: no second n x m copy
+  return {all.lambda.head(m).cwiseMax(0.0).cwiseSqrt(), std::move(all.vectors)};
 }
 
 Eigen::Index count_eigenvalues_below(const Sparse& stiffness, const Sparse& mass, double sigma) {

@@ -5,6 +5,7 @@
 //   railmodal-eigs --fe beam.fe.h5 --max-frequency 5000 -o beam.modes.h5
 //   railmodal-eigs --fe beam.fe.h5 --modes 50 --modal-damping 0.01 -o beam.modes.h5
 //   railmodal-eigs --fe rail.fe.h5 --modes 2000 --solver slicing --slice-modes 120 -o rail.modes.h5
+//   railmodal-eigs --fe rail.fe.h5 --modes 500 --solver slicing --lanczos arpack -o rail.modes.h5
 //
 // Description: the base modes (K + Kw) φ = ω² M φ of a moving-frame FE model
 // (docs/formulation.md §2, eq. 2.6), M-normalised and ascending, each checked
@@ -32,13 +33,11 @@ namespace {
 // Above this many DOFs the dense solve (O(n³), n² memory) loses to slicing.
 constexpr Eigen::Index kAutoSlicingDofs = 3000;
 
-std::unique_ptr<railmodal::modal::SymmetricEigensolver> make_solver(const std::string& name,
-                                                                    Eigen::Index dofs,
-                                                                    Eigen::Index slice_modes) {
+std::unique_ptr<railmodal::modal::SymmetricEigensolver> make_solver(
+    const std::string& name, Eigen::Index dofs, const railmodal::modal::SlicingOptions& slicing_options) {
   const bool slicing = name == "slicing" || (name == "auto" && dofs > kAutoSlicingDofs);
   if (!slicing) return std::make_unique<railmodal::modal::DenseEigensolver>();
-  return std::make_unique<railmodal::modal::SlicingEigensolver>(
-      railmodal::modal::SlicingOptions{.modes_per_slice = slice_modes});
+  return std::make_unique<railmodal::modal::SlicingEigensolver>(slicing_options);
 }
 
 }  // namespace
@@ -62,18 +61,29 @@ int main(int argc, char** argv) {
                         "modal damping ratio zeta of every mode (the bed damps too)");
   tool.app().add_option("-o,--out", out_path, "modes artifact to write (railmodal.modes)");
   std::string solver_name = "auto";
-  Eigen::Index slice_modes = railmodal::modal::SlicingOptions{}.modes_per_slice;
+  railmodal::modal::SlicingOptions slicing;
+  using Lanczos = railmodal::modal::SlicingOptions::Lanczos;
+  std::string lanczos_name = slicing.lanczos == Lanczos::arpack ? "arpack" : "block";
   tool.app()
       .add_option("--solver", solver_name, "eigensolver: dense, slicing, or auto (dense up to 3000 DOFs)")
       ->check(CLI::IsMember({"auto", "dense", "slicing"}));
-  tool.app().add_option("--slice-modes", slice_modes, "target number of modes per slice (slicing solver)");
+  tool.app().add_option("--slice-modes", slicing.modes_per_slice,
+                        "target number of modes per slice (slicing solver)");
+  tool.app()
+      .add_option("--lanczos", lanczos_name,
+                  "Lanczos of the slicing solver: arpack (one solve per step) or block")
+      ->check(CLI::IsMember({"arpack", "block"}));
+  tool.app().add_option("--block-size", slicing.block_size,
+                        "right-hand sides per solve of the block Lanczos (slicing solver)");
 
   return tool.run(argc, argv, [&] {
     railmodal::modal::ModeSelection selection;
     if (modes_option->count()) selection.count = modes;
     if (frequency_option->count()) selection.max_frequency_hz = max_frequency;
     if (!(modal_damping >= 0.0)) throw railmodal::InputError("--modal-damping must be non-negative");
-    if (slice_modes < 1) throw railmodal::InputError("--slice-modes must be positive");
+    if (slicing.modes_per_slice < 1) throw railmodal::InputError("--slice-modes must be positive");
+    if (slicing.block_size < 1) throw railmodal::InputError("--block-size must be positive");
+    slicing.lanczos = lanczos_name == "arpack" ? Lanczos::arpack : Lanczos::block;
     railmodal::io::check_destination(out_path, tool.overwrite());
 
     // 2. Read the FE matrices.
@@ -82,7 +92,7 @@ int main(int argc, char** argv) {
     // 3. Base modes of the symmetric pencil (K + Kw, M) (eq. 2.6).
     const railmodal::modal::SparseMatrix stiffness = fe.K + fe.Kw;
     const railmodal::modal::EigenPairs pairs =
-        make_solver(solver_name, fe.dof_count(), slice_modes)->lowest_modes(stiffness, fe.M, selection);
+        make_solver(solver_name, fe.dof_count(), slicing)->lowest_modes(stiffness, fe.M, selection);
 
     // 4. Check every mode independently of the solver (eq. 2.7).
     const railmodal::modal::ModeQuality quality = railmodal::modal::mode_quality(stiffness, fe.M, pairs);

@@ -1,8 +1,8 @@
 // Spectrum-slicing shift-invert Lanczos solver (docs/formulation.md §2.6,
 // eqs. 2.6a–2.6f) against the dense solver it was not derived from, on the
 // cyclic beam (exact pairs) and a free-free beam (two zero modes): same ω,
-// residuals and M-orthonormality, single shift = sliced, the inertia count
-// against the dense count, and a sabotaged slice caught by the inertia check.
+// residuals and M-orthonormality, single shift = sliced, block Lanczos = ARPACK,
+// the inertia count against the dense count, and a sabotaged slice caught by the inertia check.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,6 +74,30 @@ TEST(SlicingEigensolver, MatchesTheDenseSolverAcrossSeveralSlices) {
   // A backward-stable solve gives ~ n ε = 2e-13; 1e-10 leaves room, far below 1e-8 of require_accurate.
   EXPECT_LT(quality.max_relative_residual, 1e-10);
   EXPECT_LT(quality.orthonormality_error, 1e-10);
+}
+
+// The block Lanczos backend (the default, eq. 2.6g) against ARPACK's (eq. 2.6c): same modes, and the same
+// subspace beyond the pairs the boundary may cut (as in SingleShiftEqualsSlicedRun).
+TEST(SlicingEigensolver, BlockAndArpackBackendsAgree) {
+  const Reference& r = cyclic_beam();
+  ModeSelection selection;
+  selection.count = kModes;
+  using Lanczos = SlicingOptions::Lanczos;
+  const EigenPairs arpack = SlicingEigensolver({.modes_per_slice = 60, .lanczos = Lanczos::arpack})
+                                .lowest_modes(r.stiffness, r.fe.M, selection);
+  for (const Eigen::Index block_size : {4, 16}) {
+    const EigenPairs block =
+        SlicingEigensolver({.modes_per_slice = 60, .lanczos = Lanczos::block, .block_size = block_size})
+            .lowest_modes(r.stiffness, r.fe.M, selection);
+    expect_same_omega(arpack, block, r.dense);
+    const ModeQuality quality = mode_quality(r.stiffness, r.fe.M, block);
+    EXPECT_LT(quality.max_relative_residual, 1e-10);  // as in the first test
+    EXPECT_LT(quality.orthonormality_error, 1e-10);
+    const Eigen::MatrixXd cross =
+        block.shapes.leftCols(kModes - 1).transpose() * (r.fe.M * arpack.shapes.leftCols(kModes - 1));
+    const Eigen::VectorXd singular = Eigen::JacobiSVD<Eigen::MatrixXd>(cross).singularValues();
+    EXPECT_NEAR(singular.minCoeff(), 1.0, 1e-9) << "block size " << block_size;
+  }
 }
 
 TEST(SlicingEigensolver, KeepsTheExactPairsOfTheCyclicBeam) {
