@@ -141,8 +141,8 @@ $(STUDY)/$1.result.h5: $(BIN)/railmodal-solve $(STUDY)/$4.toml $(STUDY)/contact.
 	   --modes $2 $(STUDY_STATIC) $(STUDY_SCHEME_$3) --overwrite --quiet -o $$@
 endef
 $(foreach m,$(STUDY_MODES),$(foreach s,$(STUDY_SCHEMES),$(eval $(call study_run,m$m.$s,$m,$s,study))))
-$(eval $(call study_run,check.decoupled-foh,$(STUDY_LARGEST),decoupled-foh,check))
-$(eval $(call study_run,check.rk-tight,$(STUDY_LARGEST),rk-tight,check))
+$(eval $(call study_run,check.decoupled-foh,$(STUDY_CHECK_MODES),decoupled-foh,check))
+$(eval $(call study_run,check.rk-tight,$(STUDY_CHECK_MODES),rk-tight,check))
 
 STUDY_RESULTS := $(foreach m,$(STUDY_MODES),$(foreach s,$(STUDY_SCHEMES),$(STUDY)/m$m.$s.result.h5)) \
                  $(STUDY)/check.decoupled-foh.result.h5 $(STUDY)/check.rk-tight.result.h5

@@ -19,3 +19,6 @@ RAIL_REDUCED_MODES := 2000
 # with e.g. STUDY_MODES="40 200 500 1000 2000".
 include $(ROOT)/pipelines/cases/rail-study.mk
 STUDY_MODES := $(shell seq 40 40 2000)
+# The tight Dormand-Prince check on 500 modes: on 2000 it would cost ~25 min for 0.05 s (7 dense m² products
+# per step at ~10x ode45's step count).
+STUDY_CHECK_MODES := 500

@@ -17,6 +17,8 @@ STUDY_FORCE_ARGS = --speed $(RAIL_SPEED) --time-step $(STUDY_STEP) --duration $(
 STUDY_STATIC = --static $(RAIL)/rail.static.h5
 # Schemes of the sweep, each run an independent make target (make -j runs them side by side).
 STUDY_SCHEMES := decoupled-zoh decoupled-foh newmark ode45
-# The accuracy check of the reference (decoupled FOH at the largest m, exact for the piecewise-linear force):
-# Dormand-Prince at a tight tolerance over the first STUDY_CHECK_DURATION seconds.
+# The accuracy check of the reference (decoupled FOH at the largest m, exact for the piecewise-linear force
+# at any m): Dormand-Prince at a tight tolerance over the first STUDY_CHECK_DURATION seconds, on
+# STUDY_CHECK_MODES modes (default: the largest of the sweep).
 STUDY_CHECK_DURATION := 0.05
+STUDY_CHECK_MODES = $(STUDY_LARGEST)

@@ -42,7 +42,7 @@ def read_run(path):
         return {"time": f["time"][()], "u": f["contact/displacement"][VERTICAL, :],
                 "setup_s": float(a["setup_seconds"]), "stepping_s": float(a["stepping_seconds"]),
                 "steps": int(a["steps"]), "rejected_steps": int(a["rejected_steps"]),
-                "load_evaluations": int(a["load_evaluations"])}
+                "load_evaluations": int(a["load_evaluations"]), "modes": int(a["modes"])}
 
 
 def discrepancy(u, reference):
@@ -122,6 +122,7 @@ def main():
         "reference": f"decoupled-foh at {largest} modes",
         "reference_vs_rk_tight": discrepancy(check_foh["u"], check_rk["u"]),
         "reference_check_duration_s": float(check_rk["time"][-1]),
+        "reference_check_modes": check_rk["modes"],
         "at_largest_modes": at_largest,
         "newmark_over_decoupled_foh_stepping": at_largest["newmark"]["stepping_s"] / at_largest["decoupled-foh"]["stepping_s"]
         if "newmark" in at_largest else None,
