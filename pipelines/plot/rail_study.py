@@ -69,7 +69,7 @@ def figure(path, xlabel, ylabel, series, logx=False):
 
 def time_series_figure(path, runs, largest, schemes, reference):
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True)
-    for scheme in schemes:
+    for scheme in (s for s in schemes if (s, largest) in runs):
         run = runs[(scheme, largest)]
         window = run["time"] <= 0.2
         top.plot(run["time"][window], 1e6 * run["u"][window], label=LABELS[scheme], linewidth=0.8)
@@ -97,7 +97,12 @@ def main():
 
     modes = sorted(args.modes)
     largest = modes[-1]
-    runs = {(s, m): read_run(os.path.join(args.dir, f"m{m}.{s}.result.h5")) for s in args.schemes for m in modes}
+    # A run that is missing (a partial sweep run by hand) is left out of the table with a warning.
+    paths = {(s, m): os.path.join(args.dir, f"m{m}.{s}.result.h5") for s in args.schemes for m in modes}
+    missing = sorted(p for p in paths.values() if not os.path.exists(p))
+    if missing:
+        print("rail_study: warning: left out (missing): " + ", ".join(os.path.basename(p) for p in missing))
+    runs = {key: read_run(p) for key, p in paths.items() if os.path.exists(p)}
     reference = runs[("decoupled-foh", largest)]["u"]
     rows = []
     for (scheme, m), run in sorted(runs.items(), key=lambda item: (item[0][0], item[0][1])):
@@ -116,7 +121,7 @@ def main():
     check_foh = read_run(os.path.join(args.dir, "check.decoupled-foh.result.h5"))
     check_rk = read_run(os.path.join(args.dir, "check.rk-tight.result.h5"))
     by = {(r["scheme"], r["modes"]): r for r in rows}
-    at_largest = {s: by[(s, largest)] for s in args.schemes}
+    at_largest = {s: by[(s, largest)] for s in args.schemes if (s, largest) in by}
     summary = {
         "largest_modes": largest,
         "reference": f"decoupled-foh at {largest} modes",
@@ -128,8 +133,8 @@ def main():
         if "newmark" in at_largest else None,
         # At m < largest both carry the same truncation error, which their time errors shift either way.
         "decoupled_foh_discrepancy_not_above_newmark": {
-            str(m): by[("decoupled-foh", m)]["discrepancy"] <= by[("newmark", m)]["discrepancy"] for m in modes}
-        if "newmark" in args.schemes else None,
+            str(m): by[("decoupled-foh", m)]["discrepancy"] <= by[("newmark", m)]["discrepancy"]
+            for m in modes if ("decoupled-foh", m) in by and ("newmark", m) in by},
     }
     with open(os.path.join(args.dir, "study.json.tmp"), "w") as f:
         json.dump(summary, f, indent=2)
@@ -137,7 +142,8 @@ def main():
 
     def series(x_key, y_key):
         """Per scheme the (x, y) of its runs; the reference run itself (discrepancy 0) has no point on a log axis."""
-        kept = {s: [m for m in modes if y_key != "discrepancy" or by[(s, m)][y_key] > 0] for s in args.schemes}
+        kept = {s: [m for m in modes if (s, m) in by and (y_key != "discrepancy" or by[(s, m)][y_key] > 0)]
+                for s in args.schemes}
         return {s: ([by[(s, m)][x_key] for m in kept[s]], [by[(s, m)][y_key] for m in kept[s]]) for s in args.schemes}
 
     d = args.dir
