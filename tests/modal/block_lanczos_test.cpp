@@ -17,22 +17,14 @@
 #include "modal/block_lanczos.hpp"
 #include "modal/eigensolver.hpp"
 #include "modal/shifted_pencil.hpp"
+#include "tests/modal/tridiagonal.hpp"
 
 namespace railmodal::modal {
 namespace {
 
 using Sparse = Eigen::SparseMatrix<double>;
 
-Sparse tridiagonal(int n, double off, double diagonal) {
-  std::vector<Eigen::Triplet<double>> t;
-  for (int i = 0; i < n; ++i) {
-    t.emplace_back(i, i, diagonal);
-    if (i + 1 < n) t.emplace_back(i, i + 1, off), t.emplace_back(i + 1, i, off);
-  }
-  Sparse a(n, n);
-  a.setFromTriplets(t.begin(), t.end());
-  return a;
-}
+using railmodal::testing::tridiagonal;
 
 // K = L⊗M₁⊗M₁ + M₁⊗L⊗M₁ + M₁⊗M₁⊗L, M = M₁⊗M₁⊗M₁ with L = tridiag(−1, 2, −1), M₁ = tridiag(1, 4, 1)/6,
 // and the exact spectrum μ_i + μ_j + μ_k, μ_i = 6(1 − cos θ_i)/(2 + cos θ_i), θ_i = iπ/(N + 1).

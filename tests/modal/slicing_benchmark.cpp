@@ -21,21 +21,13 @@
 #include <vector>
 
 #include "modal/slicing_eigensolver.hpp"
+#include "tests/modal/tridiagonal.hpp"
 
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-SparseMatrix tridiagonal(int n, double off, double diagonal) {
-  std::vector<Eigen::Triplet<double>> t;
-  for (int i = 0; i < n; ++i) {
-    t.emplace_back(i, i, diagonal);
-    if (i + 1 < n) t.emplace_back(i, i + 1, off), t.emplace_back(i + 1, i, off);
-  }
-  SparseMatrix a(n, n);
-  a.setFromTriplets(t.begin(), t.end());
-  return a;
-}
+using railmodal::testing::tridiagonal;
 
 // Peak resident set size (kB) from /proc/self/status.
 long peak_rss_kb() {
