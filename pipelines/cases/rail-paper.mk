@@ -15,7 +15,8 @@ RAIL_H_OUTER := 0.55
 RAIL_STORED_MODES := 2000
 RAIL_REDUCED_MODES := 2000
 # Rail study (cases/rail-study.mk): the mode counts of the sweep, m = 40, 80, ..., 2000. The whole sweep
-# costs ~15 CPU hours (Newmark and ode45 grow as m² per step: 25 and 53 min at m = 2000); a subset runs
+# costs ~30 CPU hours (Newmark and ode45 grow as m² per step: 62 and > 80 min at m = 2000 on the loaded 2-core
+# machine); a subset runs
 # with e.g. STUDY_MODES="40 200 500 1000 2000".
 include $(ROOT)/pipelines/cases/rail-study.mk
 STUDY_MODES := $(shell seq 40 40 2000)
