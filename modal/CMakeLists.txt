@@ -2,6 +2,7 @@
 # reduced models, static correction.
 add_library(railmodal_modal
   beam_element.cpp
+  blas.cpp
   block_lanczos.cpp
   eigensolver.cpp
   slicing_eigensolver.cpp

@@ -1,7 +1,5 @@
 #include "modal/block_lanczos.hpp"
 
-#include <cblas.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -11,6 +9,7 @@
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "modal/blas.hpp"
 #include "modal/eigensolver.hpp"
 #include "modal/shifted_pencil.hpp"
 
@@ -32,33 +31,9 @@ constexpr int kMaxProjections = 3;  // the first and two refinements, then the v
 constexpr double kMinPivot = 1e-6;
 constexpr Eigen::Index kRowChunk = 2048;  // rows per GEMM of the in-place restart
 
-// C ← α op(A) B + β C by OpenBLAS dgemm: the tall-skinny products with the basis (n x p by n x b) run
-// at twice the speed of Eigen's portable kernel (built without AVX), and without Eigen's OpenMP
-// threads, which on a loaded machine wait for each other at every product. An empty product leaves C.
-void gemm(CBLAS_TRANSPOSE op, double alpha, const Columns& a, const Columns& b, double beta,
-          Eigen::Ref<Matrix> c) {
-  const Eigen::Index inner = op == CblasTrans ? a.rows() : a.cols();
-  if (c.size() == 0 || inner == 0) return;
-  cblas_dgemm(CblasColMajor, op, CblasNoTrans, c.rows(), c.cols(), inner, alpha, a.data(), a.outerStride(),
-              b.data(), b.outerStride(), beta, c.data(), c.outerStride());
-}
-
-Matrix transposed_product(const Columns& a, const Columns& b) {
-  Matrix c = Matrix::Zero(a.cols(), b.cols());
-  gemm(CblasTrans, 1.0, a, b, 0.0, c);
-  return c;
-}
-
-Matrix product(const Columns& a, const Columns& b) {
-  Matrix c = Matrix::Zero(a.rows(), b.cols());
-  gemm(CblasNoTrans, 1.0, a, b, 0.0, c);
-  return c;
-}
-
-// Y ← Y − A C
-void subtract_product(Eigen::Ref<Matrix> y, const Columns& a, const Columns& c) {
-  gemm(CblasNoTrans, -1.0, a, c, 1.0, y);
-}
+using blas::product;
+using blas::subtract_product;
+using blas::transposed_product;
 
 // Eigen's own products (Rayleigh–Ritz, the small matrices) serial while the solver runs, for the same
 // reason; the caller's setting restored after.
@@ -156,8 +131,8 @@ std::optional<Matrix> cholesky_qr(Matrix& y, Matrix& my) {
     return std::nullopt;
   }
   const Matrix r = Matrix(cholesky.matrixU()) * norms.asDiagonal();
-  r.triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(y);
-  r.triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(my);
+  blas::solve_upper_on_right(r, y);
+  blas::solve_upper_on_right(r, my);
   return r;
 }
 

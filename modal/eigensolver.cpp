@@ -8,6 +8,7 @@
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "modal/blas.hpp"
 
 namespace railmodal::modal {
 
@@ -130,6 +131,22 @@ EigenPairs DenseEigensolver::lowest_modes(const Eigen::SparseMatrix<double>& sti
 
 Eigen::MatrixXd symmetric_times(const Sparse& a, const Eigen::Ref<const Eigen::MatrixXd>& x) {
   return times(a, Symmetry::symmetric, x);
+}
+
+void m_orthonormalise_ascending(const Sparse& mass, Eigen::MatrixXd& phi) {
+  const Eigen::Index m = phi.cols();
+  const Symmetry m_symmetry = symmetry_of(mass);
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(m, m);  // upper triangle
+  for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
+    const Eigen::Index width = std::min(kChunk, m - begin);
+    const Eigen::MatrixXd m_phi = times(mass, m_symmetry, phi.middleCols(begin, width));
+    gram.block(0, begin, begin + width, width) = blas::transposed_product(phi.leftCols(begin + width), m_phi);
+  }
+  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> cholesky(gram);
+  if (cholesky.info() != Eigen::Success) {
+    throw NumericalError("M-orthonormalisation: the modes are linearly dependent (Gram matrix not definite)");
+  }
+  blas::solve_upper_on_right(Eigen::MatrixXd(cholesky.matrixU()), phi);
 }
 
 Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi) {

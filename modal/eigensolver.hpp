@@ -52,6 +52,14 @@ void require_symmetric(const Eigen::SparseMatrix<double>& a, const char* solver,
 Eigen::MatrixXd symmetric_times(const Eigen::SparseMatrix<double>& a,
                                 const Eigen::Ref<const Eigen::MatrixXd>& x);
 
+// Φ ← Φ R⁻¹ with RᵀR = ΦᵀMΦ: one Cholesky–QR over all of Φ in the M inner product (eq. 2.6f), the
+// columns in ascending λ, so that mode j changes only by its overlaps with the modes below it and its
+// backward error grows by at most those overlaps. For modes already M-orthonormal to ≲ 1e-6 (computed
+// eigenvectors of separate Lanczos runs), one pass leaves them so to round-off (~ε κ(Φ)², κ ≈ 1). The
+// Gram matrix in chunks of columns (no second n x m copy), the solve in place. NumericalError when
+// Φ's columns are (numerically) dependent.
+void m_orthonormalise_ascending(const Eigen::SparseMatrix<double>& mass, Eigen::MatrixXd& phi);
+
 // ΦᵀAΦ for a sparse A without an n x m temporary (eq. 2.7): only the DOFs A touches (the bed matrices
 // live on the foot faces), chunks of columns of Φ each multiplied in one pass over A, then one GEMM;
 // only the upper triangle when A is symmetric or skew (the lower by ±): half the flops.

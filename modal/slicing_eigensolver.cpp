@@ -190,31 +190,6 @@ std::optional<double> closing_boundary(double shift, const Pairs& above, Eigen::
   return middle;
 }
 
-// M-orthonormalises the vectors of each cluster of (numerically) repeated
-// eigenvalues by two passes of Cholesky–QR in the M inner product (eq. 2.6f):
-// Lanczos only separates a repeated eigenvalue's vectors to the accuracy
-// of the Ritz values, the cyclic rail's pairs need it exactly.
-void orthonormalise_clusters(const Sparse& mass, Pairs& modes, double lambda_scale) {
-  const Eigen::Index m = modes.lambda.size();
-  for (Eigen::Index begin = 0, end; begin < m; begin = end) {
-    end = begin + 1;
-    while (end < m && modes.lambda(end) - modes.lambda(end - 1) <=
-                          1e-6 * std::max(std::abs(modes.lambda(end)), 1e-10 * lambda_scale)) {
-      ++end;
-    }
-    auto block = modes.vectors.middleCols(begin, end - begin);
-    for (int pass = 0; pass < 2; ++pass) {
-      const Eigen::MatrixXd gram = block.transpose() * symmetric_times(mass, block);
-      const Eigen::LLT<Eigen::MatrixXd> cholesky(gram);
-      if (cholesky.info() != Eigen::Success) {
-        throw NumericalError(log::cat("slicing eigensolver: the modes of the cluster at ",
-                                      hz(modes.lambda(begin)), " Hz are linearly dependent"));
-      }
-      block = cholesky.matrixU().solve<Eigen::OnTheRight>(Eigen::MatrixXd(block));
-    }
-  }
-}
-
 void validate(const Sparse& stiffness, const Sparse& mass, const ModeSelection& selection) {
   if (stiffness.rows() != stiffness.cols() || mass.rows() != mass.cols() || stiffness.rows() != mass.rows()) {
     throw InputError("slicing eigensolver: K and M must be square and of one size");
@@ -330,32 +305,30 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
             " per mode), factor ", pencil.factor_entries() * 8e-9, " GB, ", seconds(), " s");
 
   // 3. Merge: the slices are disjoint, ascending intervals, so every mode is
-  //    taken once; M-orthonormalise the clusters (eq. 2.6f) and select. Each
-  //    slice is made M-orthogonal to the previous one, from the neighbouring run
-  //    (their coupling ~ residual / gap is largest across a boundary; modes of
-  //    one run are orthogonal to round-off).
-  Pairs all{Eigen::VectorXd(found), Eigen::MatrixXd(n, found)};
-  Eigen::Index offset = 0, previous = 0;
-  for (Pairs& slice : slices) {
-    const Eigen::Index size = slice.lambda.size();
-    all.lambda.segment(offset, size) = slice.lambda;
-    auto block = all.vectors.middleCols(offset, size);
-    block = slice.vectors;
-    slice = Pairs{};  // one copy of the modes at a time
-    const auto before = all.vectors.middleCols(offset - previous, previous);
-    if (previous > 0) block -= before * (before.transpose() * symmetric_times(mass, block));
-    offset += size;
-    previous = size;
+  //    taken once; select, then M-orthonormalise the selection in ascending λ
+  //    (eq. 2.6f): modes of separate runs are M-orthogonal only to ~ residual /
+  //    gap, and Lanczos separates a repeated eigenvalue's vectors (the cyclic
+  //    rail's exact pairs) only to the accuracy of the Ritz values.
+  Eigen::Index m = selection.count.value_or(0);
+  if (!selection.count) {
+    for (const Pairs& slice : slices) m += (slice.lambda.array() <= lambda_stop).count();
   }
-  orthonormalise_clusters(mass, all, lambda_scale);
-  const Eigen::Index m = selection.count ? *selection.count : (all.lambda.array() <= lambda_stop).count();
   if (m == 0) {
     throw InputError(log::cat("mode selection: no mode below ", *selection.max_frequency_hz, " Hz"));
   }
   if (m > found) {
     throw NumericalError(log::cat("slicing eigensolver: ", found, " modes found, ", m, " requested"));
   }
-  all.vectors.conservativeResize(Eigen::NoChange, m);  // in place: no second n x m copy
+  Pairs all{Eigen::VectorXd(m), Eigen::MatrixXd(n, m)};
+  Eigen::Index offset = 0;
+  for (Pairs& slice : slices) {
+    const Eigen::Index size = std::min(slice.lambda.size(), m - offset);
+    all.lambda.segment(offset, size) = slice.lambda.head(size);
+    all.vectors.middleCols(offset, size) = slice.vectors.leftCols(size);
+    slice = Pairs{};  // one copy of the modes at a time
+    offset += size;
+  }
+  m_orthonormalise_ascending(mass, all.vectors);
   return {all.lambda.head(m).cwiseMax(0.0).cwiseSqrt(), std::move(all.vectors)};
 }
 

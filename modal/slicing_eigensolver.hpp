@@ -16,9 +16,9 @@ struct SlicingOptions {
   enum class Lanczos { arpack, block };
   // nev of a run: the modes per slice (Krylov basis 2 nev + 20, or 2 nev + 2 block_size).
   Eigen::Index modes_per_slice = 100;
-  // ARPACK until the block variant is measured on the paper rail: 1.6x faster on the 36k-DOF rail (500
-  // modes), but on the paper rail (200 modes, loaded machine) slower and M-orthonormal to 1.9e-10 only.
-  Lanczos lanczos = Lanczos::arpack;
+  // Block: its sweep 1.5x faster than ARPACK's on the paper rail at 200 modes, 1.7x at 2000, 1.6x on the
+  // 36k-DOF rail at 500 (docs/validation.md, "Eigensolver cost").
+  Lanczos lanczos = Lanczos::block;
   Eigen::Index block_size = BlockLanczosOptions{}.block_size;
   // Test hook: in this slice (0-based) drop the highest mode found on every
   // attempt, so the inertia check must fail (-1: off).

@@ -106,8 +106,7 @@ double largest_eigenvalue(const SparseMatrix& stiffness, const SparseMatrix& mas
   return x.dot(stiffness * x) / x.dot(mass * x);
 }
 
-// Groups of modes with ω equal to 1e-6 relative (the slicing solver's own cluster threshold, eq. 2.6f):
-// (first mode, count).
+// Groups of modes with ω equal to 1e-6 relative (the cyclic rail's exact pairs): (first mode, count).
 std::vector<std::pair<Eigen::Index, Eigen::Index>> clusters(const Eigen::VectorXd& omega) {
   std::vector<std::pair<Eigen::Index, Eigen::Index>> groups;
   for (Eigen::Index r = 0; r < omega.size(); ++r) {

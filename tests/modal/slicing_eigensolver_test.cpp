@@ -5,6 +5,7 @@
 // the inertia count against the dense count, and a sabotaged slice caught by the inertia check.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -98,6 +99,34 @@ TEST(SlicingEigensolver, BlockAndArpackBackendsAgree) {
     const Eigen::VectorXd singular = Eigen::JacobiSVD<Eigen::MatrixXd>(cross).singularValues();
     EXPECT_NEAR(singular.minCoeff(), 1.0, 1e-9) << "block size " << block_size;
   }
+}
+
+// The merge's final Cholesky–QR (eq. 2.6f) on exact modes mixed by a small E: Φ = Φ₀(I + E) = Φ₀ Q R with
+// Q orthogonal. To first order Q = I + E_lower − E_lowerᵀ: in ascending order mode j keeps exactly its
+// components on the modes above it (E_kj, k > j), which a symmetric (Löwdin) orthonormalisation would
+// halve, and becomes M-orthonormal to round-off.
+TEST(SlicingEigensolver, FinalOrthonormalisationIsCholeskyQrInAscendingOrder) {
+  const Reference& r = cyclic_beam();
+  constexpr Eigen::Index kCount = 120;
+  constexpr double kMixing = 1e-7;  // the coupling ~ residual / gap of modes from separate runs, and more
+  const Eigen::MatrixXd exact = r.dense.shapes.leftCols(kCount);
+  const Eigen::MatrixXd mixing = kMixing * Eigen::MatrixXd::Random(kCount, kCount);
+  Eigen::MatrixXd phi = exact * (Eigen::MatrixXd::Identity(kCount, kCount) + mixing);
+  m_orthonormalise_ascending(r.fe.M, phi);
+  const Eigen::MatrixXd q = exact.transpose() * (r.fe.M * phi);
+  // The Gram matrix carries ~ √n ε (800 DOFs) of round-off, the exact modes' own M-orthonormality
+  // ~1e-13 (the dense solver's): 1e-12.
+  const Eigen::MatrixXd gram = phi.transpose() * (r.fe.M * phi);
+  EXPECT_LT((gram - Eigen::MatrixXd::Identity(kCount, kCount)).cwiseAbs().maxCoeff(), 1e-12);
+  // Second order in E: ~ kCount kMixing² = 1.2e-12, plus the round-off above.
+  double worst = 0.0;
+  for (Eigen::Index j = 0; j < kCount; ++j) {
+    for (Eigen::Index k = j + 1; k < kCount; ++k) worst = std::max(worst, std::abs(q(k, j) - mixing(k, j)));
+  }
+  EXPECT_LT(worst, 1e-11);
+  Eigen::MatrixXd dependent = exact.leftCols(3);
+  dependent.col(2) = dependent.col(1);
+  EXPECT_THROW(m_orthonormalise_ascending(r.fe.M, dependent), NumericalError);
 }
 
 TEST(SlicingEigensolver, KeepsTheExactPairsOfTheCyclicBeam) {

@@ -1,0 +1,35 @@
+#include "modal/blas.hpp"
+
+namespace railmodal::modal::blas {
+
+void gemm(CBLAS_TRANSPOSE op, double alpha, const Columns& a, const Columns& b, double beta,
+          Eigen::Ref<Eigen::MatrixXd> c) {
+  const Eigen::Index inner = op == CblasTrans ? a.rows() : a.cols();
+  if (c.size() == 0 || inner == 0) return;
+  cblas_dgemm(CblasColMajor, op, CblasNoTrans, c.rows(), c.cols(), inner, alpha, a.data(), a.outerStride(),
+              b.data(), b.outerStride(), beta, c.data(), c.outerStride());
+}
+
+Eigen::MatrixXd transposed_product(const Columns& a, const Columns& b) {
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(a.cols(), b.cols());
+  gemm(CblasTrans, 1.0, a, b, 0.0, c);
+  return c;
+}
+
+Eigen::MatrixXd product(const Columns& a, const Columns& b) {
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(a.rows(), b.cols());
+  gemm(CblasNoTrans, 1.0, a, b, 0.0, c);
+  return c;
+}
+
+void subtract_product(Eigen::Ref<Eigen::MatrixXd> y, const Columns& a, const Columns& c) {
+  gemm(CblasNoTrans, -1.0, a, c, 1.0, y);
+}
+
+void solve_upper_on_right(const Columns& r, Eigen::Ref<Eigen::MatrixXd> y) {
+  if (y.size() == 0) return;
+  cblas_dtrsm(CblasColMajor, CblasRight, CblasUpper, CblasNoTrans, CblasNonUnit, y.rows(), y.cols(), 1.0,
+              r.data(), r.outerStride(), y.data(), y.outerStride());
+}
+
+}  // namespace railmodal::modal::blas
