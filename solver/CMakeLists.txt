@@ -14,6 +14,7 @@ add_library(railmodal_solver
   dormand_prince.cpp
   discrepancy.cpp
   roughness.cpp
+  uniform_series.cpp
 )
 target_include_directories(railmodal_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railmodal_solver PUBLIC railmodal_common

@@ -1,6 +1,5 @@
 #include "solver/contact_force_artifact.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -33,19 +32,6 @@ void write_contact_force(io::ArtifactWriter& writer, const InteractionResult& re
   writer.set_attribute("", "diagnostics", result.diagnostics.dump());
 }
 
-ContactForceSeries::ContactForceSeries(Eigen::VectorXd force, double step, double preload)
-    : force_(std::move(force)), step_(step), preload_(preload) {
-  if (force_.size() < 2 || !(step > 0.0))
-    throw InputError("contact force series: need two samples and a step");
-}
-
-double ContactForceSeries::at(double t) const {
-  const double position = std::clamp(t / step_, 0.0, static_cast<double>(force_.size() - 1));
-  const auto cell = std::min(static_cast<Eigen::Index>(position), force_.size() - 2);
-  const double fraction = position - static_cast<double>(cell);
-  return (1.0 - fraction) * force_(cell) + fraction * force_(cell + 1);
-}
-
 ContactForceSeries read_contact_force(const std::filesystem::path& path) {
   const io::ArtifactReader reader(path, contact_force_schema, contact_force_schema_version,
                                   contact_force_schema_version);
@@ -60,7 +46,7 @@ ContactForceSeries read_contact_force(const std::filesystem::path& path) {
   const Eigen::ArrayXd expected = Eigen::ArrayXd::LinSpaced(time.size(), 0.0, step * (time.size() - 1));
   if (time(0) != 0.0 || !(step > 0.0) || ((time.array() - expected).abs() > 1e-9 * step).any())
     throw InputError(file + ": 'time' must be the uniform grid i·dt from t = 0");
-  return ContactForceSeries(force, step, *preload);
+  return {UniformSeries(force, step, UniformSeries::Ends::clamped, file + ": 'force/normal'"), *preload};
 }
 
 }  // namespace railmodal::solver

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "common/artifact.hpp"
+#include "solver/uniform_series.hpp"
 #include "solver/wheel_rail_interaction.hpp"
 
 namespace railmodal::solver {
@@ -16,19 +17,11 @@ inline constexpr int contact_force_schema_version = 1;
 void write_contact_force(io::ArtifactWriter& writer, const InteractionResult& result, const RigidWheel& wheel,
                          double hertz_constant, double speed);
 
-// The force read back, sampled at t_i = i·step from t = 0, evaluated at any t ∈ [0, end()] by linear
-// interpolation (exact at the samples: a first-order hold of the series).
-class ContactForceSeries {
- public:
-  ContactForceSeries(Eigen::VectorXd force, double step, double preload);
-  double at(double t) const;
-  double end() const { return step_ * static_cast<double>(force_.size() - 1); }
-  double step() const { return step_; }
-  double preload() const { return preload_; }
-
- private:
-  Eigen::VectorXd force_;
-  double step_, preload_;
+// The force read back: sampled at t_i = i·step from t = 0 (clamped beyond the last sample), and the
+// static preload it includes.
+struct ContactForceSeries {
+  UniformSeries force;  // N
+  double preload;       // N
 };
 
 // Errors name the file: wrong schema, missing datasets, a non-uniform or non-zero-based time grid.

@@ -259,27 +259,14 @@ RoughnessSeries contact_filtered(RoughnessSeries series, double patch_length) {
   return series;
 }
 
-SampledRoughness::SampledRoughness(Eigen::VectorXd samples, double length)
-    : samples_(std::move(samples)), length_(length), spacing_(length / static_cast<double>(samples_.size())) {
-  if (samples_.size() < 2 || !(length > 0.0) || !std::isfinite(length))
-    throw InputError(log::cat("roughness profile: need at least two samples and a positive length, got ",
-                              samples_.size(), " samples over ", length, " m"));
-}
-
-double SampledRoughness::at(double x) const {
-  const double position = std::fmod(x, length_) / spacing_;
-  const double cell = std::floor(position);
-  const double fraction = position - cell;
-  const Eigen::Index n = samples_.size();
-  const Eigen::Index j = ((static_cast<Eigen::Index>(cell) % n) + n) % n;
-  return (1.0 - fraction) * samples_(j) + fraction * samples_((j + 1) % n);
-}
-
-SampledRoughness read_sampled_roughness(const std::filesystem::path& path) {
+UniformSeries read_sampled_roughness(const std::filesystem::path& path) {
   const io::ArtifactReader reader(path, roughness_schema, roughness_schema_version, roughness_schema_version);
   const auto length = reader.numeric_attribute("", "length");
   if (!length) throw InputError(path.string() + ": roughness artifact without the root attribute 'length'");
-  return SampledRoughness(reader.read_vector("profile/r"), *length);
+  Eigen::VectorXd samples = reader.read_vector("profile/r");
+  const double spacing = *length / static_cast<double>(std::max<Eigen::Index>(samples.size(), 1));
+  return UniformSeries(std::move(samples), spacing, UniformSeries::Ends::periodic,
+                       path.string() + ": roughness profile 'profile/r'");
 }
 
 }  // namespace railmodal::solver

@@ -18,6 +18,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "solver/uniform_series.hpp"
+
 namespace railmodal::solver {
 
 inline constexpr const char* roughness_schema = "railmodal.roughness";
@@ -89,22 +91,8 @@ double contact_filter_gain(double wavenumber, double patch_length);
 // Each component scaled by H(ka) (a negative gain turns its phase by π).
 RoughnessSeries contact_filtered(RoughnessSeries series, double patch_length);
 
-// The profile a roughness artifact stores (`profile/r`, one period of length L), evaluated at any x by
-// periodic linear interpolation between its samples: exact at x = j·dx, so a contact that advances by
-// V·Δt = dx per step reads the samples themselves.
-class SampledRoughness {
- public:
-  // InputError for fewer than two samples or a non-positive length.
-  SampledRoughness(Eigen::VectorXd samples, double length);
-  double at(double x) const;
-  double length() const { return length_; }
-  double spacing() const { return spacing_; }
-
- private:
-  Eigen::VectorXd samples_;
-  double length_, spacing_;
-};
-// Reads `profile/r` and the `length` attribute of a railmodal.roughness artifact; errors name the file.
-SampledRoughness read_sampled_roughness(const std::filesystem::path& path);
+// The profile a roughness artifact stores (`profile/r`, one period of the cyclic length L, the `length`
+// attribute), periodic with period L; errors name the file.
+UniformSeries read_sampled_roughness(const std::filesystem::path& path);
 
 }  // namespace railmodal::solver

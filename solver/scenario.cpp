@@ -100,10 +100,10 @@ Scenario read_scenario(const std::filesystem::path& path) {
       time["output_interval"] ? positive_number(time, "time", "output_interval", file) : scenario.grid.step;
   if (scenario.grid.step > scenario.grid.t_end)
     throw InputError(file + ": field 'time.step' exceeds 'time.end'");
-  if (scenario.series && scenario.grid.t_end > scenario.series->end() * (1.0 + 1e-12))
+  if (scenario.series && scenario.grid.t_end > scenario.series->force.end() * (1.0 + 1e-12))
     throw InputError(file + ": 'time.end' = " + std::to_string(scenario.grid.t_end) +
                      " s runs past the end of " + scenario.series_file.string() + " (" +
-                     std::to_string(scenario.series->end()) + " s)");
+                     std::to_string(scenario.series->force.end()) + " s)");
   return scenario;
 }
 
@@ -126,8 +126,8 @@ nlohmann::json to_json(const Scenario& scenario) {
 LoadFunction make_load(const Scenario& scenario) {
   if (scenario.load_kind == LoadKind::constant)
     return [force = scenario.force](double /*t*/, VectorXd& f) { f = force; };
-  const double offset = scenario.subtract_preload ? scenario.series->preload() : 0.0;
-  return [series = *scenario.series, offset](double t, VectorXd& f) { f(0) = series.at(t) - offset; };
+  const double offset = scenario.subtract_preload ? scenario.series->preload : 0.0;
+  return [series = *scenario.series, offset](double t, VectorXd& f) { f(0) = series.force.at(t) - offset; };
 }
 
 Eigen::VectorXd load_direction(const Scenario& scenario) {

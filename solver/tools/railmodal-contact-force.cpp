@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
     const auto rail = solver::modal_system(model, speed, correction ? &*correction : nullptr, downward);
 
     // 3. Roll over the roughness r(V t) from the static equilibrium.
-    const solver::SampledRoughness roughness = solver::read_sampled_roughness(roughness_file);
+    const solver::UniformSeries roughness = solver::read_sampled_roughness(roughness_file);
     const auto under_contact = [&](double t) { return roughness.at(speed * t); };
     const solver::InteractionResult result =
         solver::simulate_wheel_on_rail(*rail, vertical, contact, wheel, under_contact, duration, step);

@@ -1,12 +1,14 @@
 // Rail roughness (solver/roughness.hpp, formulation §7): the ISO 3095 table, the third-octave re-analysis
 // of a synthesised profile, seeds, the analyser on pure sinusoids, the sampling against the series summed
-// directly, the contact filter, input errors, and railmodal-roughness as a user runs it.
+// directly, the contact filter, input errors, railmodal-roughness as a user runs it, and the uniform series
+// the profile is read back into.
 #include "solver/roughness.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "common/artifact.hpp"
 #include "common/error.hpp"
@@ -232,6 +234,31 @@ TEST_F(RoughnessToolTest, BadInputExitsWithStatusTwoNamingTheOption) {
     EXPECT_NE(result.errors.find(named), std::string::npos) << result.errors;
     EXPECT_FALSE(std::filesystem::exists(file("r.h5"))) << options;
   }
+}
+
+// The series both the roughness and the contact force are read into: exact at the samples, linear
+// between them (the interpolant of a line is the line itself to round-off), periodic or clamped beyond.
+TEST(UniformSeries, InterpolatesLinearlyAndWrapsOrClamps) {
+  const Eigen::VectorXd line = Eigen::VectorXd::LinSpaced(11, 1.0, 3.0);  // y = 1 + 2x on [0, 1]
+  const UniformSeries periodic(line, 0.1, UniformSeries::Ends::periodic, "test");
+  const UniformSeries clamped(line, 0.1, UniformSeries::Ends::clamped, "test");
+  for (const double x : {0.0, 0.05, 0.3, 0.37, 0.99, 1.0})
+    EXPECT_NEAR(clamped.at(x), 1.0 + 2.0 * x, 1e-14) << x;
+  EXPECT_DOUBLE_EQ(clamped.at(-0.5), 1.0);
+  EXPECT_DOUBLE_EQ(clamped.at(7.0), 3.0);
+  EXPECT_DOUBLE_EQ(clamped.end(), 1.0);
+  // Period 11 samples x 0.1 = 1.1: x = 1.05 lies between the last sample (3) and the first (1) again.
+  EXPECT_NEAR(periodic.at(1.05), 2.0, 1e-14);
+  EXPECT_NEAR(periodic.at(0.37 + 1.1), periodic.at(0.37), 1e-14);
+  EXPECT_NEAR(periodic.at(0.37 - 3 * 1.1), periodic.at(0.37), 1e-14);
+  EXPECT_DOUBLE_EQ(periodic.at(0.3), line(3));
+  try {
+    UniformSeries(Eigen::VectorXd::Ones(1), 0.1, UniformSeries::Ends::clamped, "file.h5: 'force/normal'");
+    FAIL() << "one sample accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("file.h5: 'force/normal'"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(UniformSeries(line, 0.0, UniformSeries::Ends::periodic, "test"), InputError);
 }
 
 }  // namespace
