@@ -51,6 +51,22 @@ def discrepancy(u, reference):
     return float(np.linalg.norm(u - reference) / np.linalg.norm(reference))
 
 
+def error_alignment(truncation, time_error, time):
+    """How a scheme's own error e_N lines up with the truncation error e_T at the same m: their correlation
+    (||e_T + e_N|| < ||e_T|| iff it is below -||e_N|| / (2 ||e_T||)) and the octave band (Hz) holding the
+    largest part of their cross term Re sum E_T conj(E_N) (Parseval)."""
+    correlation = float(truncation @ time_error / (np.linalg.norm(truncation) * np.linalg.norm(time_error)))
+    frequency = np.fft.rfftfreq(time.size, time[1] - time[0])
+    cross = np.real(np.fft.rfft(truncation) * np.conj(np.fft.rfft(time_error)))
+    edges = 125.0 * 2.0 ** np.arange(0, int(np.log2(frequency[-1] / 125.0)) + 2)
+    edges[0] = 0.0
+    shares = [cross[(frequency >= a) & (frequency < b)].sum() for a, b in zip(edges[:-1], edges[1:])]
+    k = int(np.argmax(np.abs(shares)))
+    return {"correlation": correlation, "needed_below": -float(np.linalg.norm(time_error) / (2 * np.linalg.norm(truncation))),
+            "dominant_band_hz": [float(edges[k]), float(edges[k + 1])],
+            "dominant_band_share": float(shares[k] / np.sum(shares))}
+
+
 def figure(path, xlabel, ylabel, series, logx=False):
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     for scheme, (x, y) in series.items():
@@ -135,6 +151,12 @@ def main():
         "decoupled_foh_discrepancy_not_above_newmark": {
             str(m): by[("decoupled-foh", m)]["discrepancy"] <= by[("newmark", m)]["discrepancy"]
             for m in modes if ("decoupled-foh", m) in by and ("newmark", m) in by},
+        # Why Newmark's discrepancy can fall below decoupled FOH's (docs/validation.md, "Rail study").
+        "newmark_error_vs_truncation": {
+            str(m): error_alignment(runs[("decoupled-foh", m)]["u"] - reference,
+                                    runs[("newmark", m)]["u"] - runs[("decoupled-foh", m)]["u"],
+                                    runs[("newmark", m)]["time"])
+            for m in modes if m != largest and ("decoupled-foh", m) in runs and ("newmark", m) in runs},
     }
     with open(os.path.join(args.dir, "study.json.tmp"), "w") as f:
         json.dump(summary, f, indent=2)
