@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -176,16 +177,27 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
   ModeQuality quality;
   const Eigen::Index m = modes.omega.size();
   if (m == 0) return quality;
+  quality.backward_error.resize(m);
   quality.relative_residual.resize(m);
+  quality.round_off_floor.resize(m);
   const Symmetry k_symmetry = symmetry_of(stiffness), m_symmetry = symmetry_of(mass);
+  const Sparse k_magnitude = stiffness.cwiseAbs();
   for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
     const Eigen::Index width = std::min(kChunk, m - begin);
     const RowMajorMatrix phi = modes.shapes.middleCols(begin, width);
     const RowMajorMatrix k_phi = times(stiffness, k_symmetry, phi), m_phi = times(mass, m_symmetry, phi);
+    const RowMajorMatrix k_magnitude_phi = times(k_magnitude, k_symmetry, phi.cwiseAbs());
     for (Eigen::Index j = 0; j < width; ++j) {
       const double lambda = modes.omega(begin + j) * modes.omega(begin + j);
+      const double residual = (k_phi.col(j) - lambda * m_phi.col(j)).norm(), response = k_phi.col(j).norm();
+      quality.backward_error(begin + j) = residual / ((k_norm + lambda * m_norm) * phi.col(j).norm());
+      // A rigid-body mode with K φ = 0 exactly: no digits to lose, nothing to compare.
+      const double inf = std::numeric_limits<double>::infinity();
       quality.relative_residual(begin + j) =
-          (k_phi.col(j) - lambda * m_phi.col(j)).norm() / ((k_norm + lambda * m_norm) * phi.col(j).norm());
+          response > 0.0 ? residual / response : (residual > 0.0 ? inf : 0.0);
+      quality.round_off_floor(begin + j) =
+          response > 0.0 ? std::numeric_limits<double>::epsilon() * k_magnitude_phi.col(j).norm() / response
+                         : inf;
     }
     // ΦᵀMΦ − I on the chunk's columns, above the diagonal only when M is symmetric.
     const Eigen::Index rows = m_symmetry == Symmetry::general ? m : begin + width;
@@ -193,6 +205,7 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
     gram.block(begin, 0, width, width).diagonal().array() -= 1.0;
     quality.orthonormality_error = std::max(quality.orthonormality_error, gram.cwiseAbs().maxCoeff());
   }
+  quality.max_backward_error = quality.backward_error.maxCoeff();
   quality.max_relative_residual = quality.relative_residual.maxCoeff();
   return quality;
 }
@@ -200,11 +213,25 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
 void require_accurate(const ModeQuality& quality) {
   // Far above the n ε of a backward-stable solve, far below an error that would show in a response.
   constexpr double kTolerance = 1e-8;
-  if (quality.max_relative_residual > kTolerance) {
+  // ρ of an exact eigenvector in double precision is up to its floor; a solver adds its own rounding: the
+  // dense solver (Cholesky of M, QR) reaches 15 floors on the lowest mode of the test rail, ARPACK's 2000
+  // modes of the paper rail ρ ≤ 1.2e-8 (mode 3, floor 2.6e-8), while the unconverged block Lanczos modes sit
+  // at 1e3-1e5 floors (2.9e-6 at mode 400; docs/validation.md).
+  constexpr double kFloors = 100.0;
+  if (quality.max_backward_error > kTolerance) {
     Eigen::Index worst = 0;
-    quality.relative_residual.maxCoeff(&worst);
+    quality.backward_error.maxCoeff(&worst);
     throw NumericalError(log::cat("eigensolver: mode ", worst, " has backward error ",
-                                  quality.max_relative_residual, " (> 1e-8)"));
+                                  quality.max_backward_error, " (> 1e-8)"));
+  }
+  for (Eigen::Index r = 0; r < quality.relative_residual.size(); ++r) {
+    const double allowed = std::max(kTolerance, kFloors * quality.round_off_floor(r));
+    if (quality.relative_residual(r) > allowed) {
+      throw NumericalError(
+          log::cat("eigensolver: mode ", r, " has relative residual |K phi - w^2 M phi| / |K phi| = ",
+                   quality.relative_residual(r), ", above 1e-8 and 100 times its round-off floor ",
+                   quality.round_off_floor(r), " (an unconverged mode)"));
+    }
   }
   if (quality.orthonormality_error > kTolerance) {
     throw NumericalError(log::cat("eigensolver: modes not M-orthonormal, max |PhiT M Phi - I| = ",

@@ -65,19 +65,24 @@ void m_orthonormalise_ascending(const Eigen::SparseMatrix<double>& mass, Eigen::
 // only the upper triangle when A is symmetric or skew (the lower by ±): half the flops.
 Eigen::MatrixXd project_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& phi);
 
-// Accuracy of computed modes, measured independently of the solver (eq. 2.7):
-// backward error η_r = ‖K φ − ω² M φ‖ / ((‖K‖ + ω² ‖M‖) ‖φ‖) (1-norms of the
-// matrices, 2-norms of the vectors) and max |ΦᵀMΦ − I|.
+// Accuracy of computed modes, measured independently of the solver (eq. 2.7a): per mode the backward error
+// η = ‖K φ − ω² M φ‖ / ((‖K‖ + ω² ‖M‖) ‖φ‖) (1-norms of the matrices, 2-norms of the vectors), the
+// relative residual ρ = ‖K φ − ω² M φ‖ / ‖K φ‖ and its round-off floor ε ‖|K| |φ|‖ / ‖K φ‖ (what an
+// exact eigenvector evaluated in double precision gives: ρ of the low modes, λ ≪ ‖K‖/‖M‖, cannot be
+// smaller); and max |ΦᵀMΦ − I|.
 struct ModeQuality {
-  Eigen::VectorXd relative_residual;
+  Eigen::VectorXd backward_error;     // η
+  Eigen::VectorXd relative_residual;  // ρ
+  Eigen::VectorXd round_off_floor;    // of ρ
+  double max_backward_error = 0.0;
   double max_relative_residual = 0.0;
   double orthonormality_error = 0.0;
 };
 ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
                          const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes);
 
-// NumericalError naming the worst mode when the backward error or the
-// orthonormality error exceeds 1e-8 (a sound solve gives ~n ε).
+// NumericalError naming the worst mode when η or the orthonormality error exceeds 1e-8 (a sound solve
+// gives ~n ε), or ρ exceeds both 1e-8 and 100 times its round-off floor (eq. 2.7a).
 void require_accurate(const ModeQuality& quality);
 
 }  // namespace railmodal::modal

@@ -78,7 +78,9 @@ void write_modes(const EigenPairs& modes, const ModeQuality& quality, const Redu
                  io::ArtifactWriter& writer) {
   writer.write("omega", modes.omega, "rad/s");
   writer.write_compressed("shapes", modes.shapes, "1/sqrt(kg) (m or rad)");
+  writer.write("backward_error", quality.backward_error, "1");
   writer.write("relative_residual", quality.relative_residual, "1");
+  writer.write("round_off_floor", quality.round_off_floor, "1");
   writer.write("reduced/G", model.G, "1/m");
   writer.write("reduced/A", model.A, "1/m^2");
   writer.write("reduced/Cw", model.Cw, "1/s");
@@ -88,17 +90,18 @@ void write_modes(const EigenPairs& modes, const ModeQuality& quality, const Redu
   writer.write("reduced/output_rows", model.output_rows, "1/sqrt(kg)");
   writer.write("dofs/contact", model.contact_dofs, "index");
   writer.write("dofs/output", model.output_dofs, "index");
+  writer.set_attribute("", "max_backward_error", quality.max_backward_error);
   writer.set_attribute("", "max_relative_residual", quality.max_relative_residual);
   writer.set_attribute("", "max_orthonormality_error", quality.orthonormality_error);
 }
 
 Eigen::Index stored_mode_count(const std::filesystem::path& path) {
-  const io::ArtifactReader reader(path, kModesSchema, kModesSchemaVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader(path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
   return reader.read_vector("omega").size();
 }
 
 void require_modes_of(const std::filesystem::path& modes_path, const std::filesystem::path& fe_path) {
-  const io::ArtifactReader reader(modes_path, kModesSchema, kModesSchemaVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader(modes_path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
   const std::string fe_sha256 = io::sha256_of_file(fe_path);
   for (const io::InputRecord& input : reader.header().inputs) {
     if (input.sha256 == fe_sha256) return;
@@ -108,7 +111,7 @@ void require_modes_of(const std::filesystem::path& modes_path, const std::filesy
 }
 
 ReducedModel read_reduced_model(const std::filesystem::path& path, Eigen::Index modes) {
-  const io::ArtifactReader reader(path, kModesSchema, kModesSchemaVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader(path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
   const Eigen::VectorXd omega = reader.read_vector("omega");
   const Eigen::Index stored = omega.size();
   if (modes < 1 || modes > stored) {

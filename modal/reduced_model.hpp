@@ -22,7 +22,10 @@ class ArtifactWriter;
 namespace railmodal::modal {
 
 inline constexpr const char* kModesSchema = "railmodal.modes";
-inline constexpr int kModesSchemaVersion = 1;
+// Version 2: `backward_error` (η) and `relative_residual` (ρ, version 1 stored η under that name) with
+// `round_off_floor`; the reduced model is unchanged, so version 1 artifacts are still read.
+inline constexpr int kModesSchemaVersion = 2;
+inline constexpr int kModesOldestReadableVersion = 1;
 
 struct ReducedModel {
   Eigen::VectorXd omega;          // ω_r (rad/s), ascending

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
     const double to_hz = 1.0 / (2.0 * std::numbers::pi);
     railmodal::log::info("wrote ", out_path, ": ", pairs.omega.size(), " modes, ", pairs.omega(0) * to_hz,
                          " to ", pairs.omega(pairs.omega.size() - 1) * to_hz, " Hz; max backward error ",
+                         quality.max_backward_error, ", max relative residual ",
                          quality.max_relative_residual, ", M-orthonormality error ",
                          quality.orthonormality_error);
   });

@@ -40,7 +40,7 @@ def main():
             "count": int(hz.size),
             "lowest_hz": float(hz[0]),
             "highest_hz": float(hz[-1]),
-            "max_backward_error": float(f.attrs["max_relative_residual"]),
+            "max_backward_error": float(f.attrs["max_backward_error"]),
             "orthonormality_error": float(f.attrs["max_orthonormality_error"]),
         }
     with open_artifact(os.path.join(args.dir, "rail.static.h5"), "railmodal.static") as f:

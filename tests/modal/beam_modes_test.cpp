@@ -3,9 +3,11 @@
 // projected reduced model (eqs. 2.7, 2.8).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 
 #include "common/error.hpp"
 #include "mesher/beam_mesh.hpp"
@@ -88,15 +90,40 @@ TEST(BeamModes, BendingErrorConvergesAtFourthOrder) {
 TEST(BeamModes, ModesAreAccurateAndMassOrthonormal) {
   const CyclicBeam beam = solve_cyclic_beam(100);
   const ModeQuality quality = mode_quality(beam.fe.K + beam.fe.Kw, beam.fe.M, beam.modes);
-  std::printf("[measured] max backward error %.2e, M-orthonormality error %.2e\n",
-              quality.max_relative_residual, quality.orthonormality_error);
+  std::printf("[measured] max backward error %.2e, M-orthonormality error %.2e\n", quality.max_backward_error,
+              quality.orthonormality_error);
   // A backward-stable dense solver: backward error and orthonormality of a few n ε (n = 200).
-  EXPECT_LE(quality.max_relative_residual, 1e-12);
+  EXPECT_LE(quality.max_backward_error, 1e-12);
   EXPECT_LE(quality.orthonormality_error, 1e-12);
   // A wrong pair must show: a perturbed ω gives a residual far above that.
   EigenPairs wrong = beam.modes;
   wrong.omega(3) *= 1.001;
-  EXPECT_GT(mode_quality(beam.fe.K + beam.fe.Kw, beam.fe.M, wrong).relative_residual(3), 1e-6);
+  EXPECT_GT(mode_quality(beam.fe.K + beam.fe.Kw, beam.fe.M, wrong).backward_error(3), 1e-6);
+}
+
+// The relative residual ρ = ‖Kφ − ω²Mφ‖/‖Kφ‖ catches what the backward error misses: a low mode carrying
+// 1e-9 of a high one has η ~ 1e-9 λ_high/λ_max, far below 1e-8, but ρ ~ 1e-9 λ_high/λ_low ≫ 1e-8.
+TEST(BeamModes, RelativeResidualCatchesAnUnconvergedLowMode) {
+  const CyclicBeam beam = solve_cyclic_beam(100);
+  const SparseMatrix stiffness = beam.fe.K + beam.fe.Kw;
+  const ModeQuality exact = mode_quality(stiffness, beam.fe.M, beam.modes);
+  EXPECT_NO_THROW(require_accurate(exact));
+  for (Eigen::Index r = 0; r < exact.relative_residual.size(); ++r) {
+    EXPECT_LE(exact.relative_residual(r), std::max(1e-8, 100 * exact.round_off_floor(r))) << "mode " << r;
+  }
+  EigenPairs polluted = beam.modes;
+  const Eigen::Index high = polluted.omega.size() - 1;
+  polluted.shapes.col(3) += 1e-9 * polluted.shapes.col(high);
+  const ModeQuality quality = mode_quality(stiffness, beam.fe.M, polluted);
+  EXPECT_LT(quality.max_backward_error, 1e-8);
+  EXPECT_GT(quality.relative_residual(3), 1e-7);
+  try {
+    require_accurate(quality);
+    FAIL() << "an unconverged mode passed";
+  } catch (const NumericalError& error) {
+    EXPECT_NE(std::string(error.what()).find("mode 3 has relative residual"), std::string::npos)
+        << error.what();
+  }
 }
 
 TEST(BeamModes, SelectionByCountOrFrequency) {

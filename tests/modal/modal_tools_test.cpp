@@ -131,8 +131,9 @@ TEST_F(ModalTools, ModesArtifactTruncatesToTheLeadingModes) {
   };
   EXPECT_NEAR(flexibility(fifty), flexibility(in_memory), 1e-10 * std::abs(flexibility(in_memory)));
 
-  const io::ArtifactReader reader(path("beam.modes.h5"), kModesSchema, 1, 1);
-  EXPECT_LE(*reader.numeric_attribute("", "max_relative_residual"), 1e-12);
+  const io::ArtifactReader reader(path("beam.modes.h5"), kModesSchema, kModesSchemaVersion,
+                                  kModesSchemaVersion);
+  EXPECT_LE(*reader.numeric_attribute("", "max_backward_error"), 1e-12);
   EXPECT_LE(*reader.numeric_attribute("", "max_orthonormality_error"), 1e-12);
 }
 

@@ -82,7 +82,6 @@ int main(int argc, char** argv) {
   const railmodal::modal::ModeQuality quality = railmodal::modal::mode_quality(stiffness, mass, pairs);
   std::printf("wall time %.1f s, peak RSS %.0f MiB\n", seconds, peak_rss_kb() / 1024.0);
   std::printf("max |lambda/exact - 1| = %.2e, max backward error %.2e, M-orthonormality error %.2e\n", worst,
-              quality.max_relative_residual, quality.orthonormality_error);
-  return worst < 1e-10 && quality.max_relative_residual < 1e-10 && quality.orthonormality_error < 1e-10 ? 0
-                                                                                                        : 1;
+              quality.max_backward_error, quality.orthonormality_error);
+  return worst < 1e-10 && quality.max_backward_error < 1e-10 && quality.orthonormality_error < 1e-10 ? 0 : 1;
 }

@@ -71,9 +71,9 @@ TEST(SlicingEigensolver, MatchesTheDenseSolverAcrossSeveralSlices) {
   expect_same_omega(dense, modes, r.dense);
   const ModeQuality quality = mode_quality(r.stiffness, r.fe.M, modes);
   std::printf("sliced, 300 modes: max backward error %.2e, M-orthonormality error %.2e, omega_300 = %.6e\n",
-              quality.max_relative_residual, quality.orthonormality_error, modes.omega(kModes - 1));
+              quality.max_backward_error, quality.orthonormality_error, modes.omega(kModes - 1));
   // A backward-stable solve gives ~ n ε = 2e-13; 1e-10 leaves room, far below 1e-8 of require_accurate.
-  EXPECT_LT(quality.max_relative_residual, 1e-10);
+  EXPECT_LT(quality.max_backward_error, 1e-10);
   EXPECT_LT(quality.orthonormality_error, 1e-10);
 }
 
@@ -92,7 +92,7 @@ TEST(SlicingEigensolver, BlockAndArpackBackendsAgree) {
             .lowest_modes(r.stiffness, r.fe.M, selection);
     expect_same_omega(arpack, block, r.dense);
     const ModeQuality quality = mode_quality(r.stiffness, r.fe.M, block);
-    EXPECT_LT(quality.max_relative_residual, 1e-10);  // as in the first test
+    EXPECT_LT(quality.max_backward_error, 1e-10);  // as in the first test
     EXPECT_LT(quality.orthonormality_error, 1e-10);
     const Eigen::MatrixXd cross =
         block.shapes.leftCols(kModes - 1).transpose() * (r.fe.M * arpack.shapes.leftCols(kModes - 1));
@@ -232,7 +232,7 @@ TEST(SlicingEigensolver, FreeFreeBeamHasTwoZeroModes) {
     EXPECT_NEAR(modes.omega(k) / dense.omega(k), 1.0, omega_tolerance(dense, k)) << "mode " << k;
   }
   const ModeQuality quality = mode_quality(stiffness, fe.M, modes);
-  EXPECT_LT(quality.max_relative_residual, 1e-10);
+  EXPECT_LT(quality.max_backward_error, 1e-10);
   EXPECT_LT(quality.orthonormality_error, 1e-10);
 }
 
