@@ -54,10 +54,10 @@ Eigen::MatrixXd symmetric_times(const Eigen::SparseMatrix<double>& a,
 
 // Φ ← Φ R⁻¹ with RᵀR = ΦᵀMΦ: one Cholesky–QR over all of Φ in the M inner product (eq. 2.6f), the
 // columns in ascending λ, so that mode j changes only by its overlaps with the modes below it and its
-// backward error grows by at most those overlaps. For modes already M-orthonormal to ≲ 1e-6 (computed
-// eigenvectors of separate Lanczos runs), one pass leaves them so to round-off (~ε κ(Φ)², κ ≈ 1). The
-// Gram matrix in chunks of columns (no second n x m copy), the solve in place. NumericalError when
-// Φ's columns are (numerically) dependent.
+// relative residual (eq. 2.7a) grows by at most those overlaps. For modes already M-orthonormal to ≲ 1e-6
+// (computed eigenvectors of separate Lanczos runs), one pass leaves them so to round-off (~ε κ(Φ)², κ ≈ 1).
+// The Gram matrix in chunks of columns (no second n x m copy), the solve in place. NumericalError when Φ's
+// columns are (numerically) dependent.
 void m_orthonormalise_ascending(const Eigen::SparseMatrix<double>& mass, Eigen::MatrixXd& phi);
 
 // ΦᵀAΦ for a sparse A without an n x m temporary (eq. 2.7): only the DOFs A touches (the bed matrices
