@@ -77,8 +77,8 @@ TEST(SlicingEigensolver, MatchesTheDenseSolverAcrossSeveralSlices) {
   EXPECT_LT(quality.orthonormality_error, 1e-10);
 }
 
-// The block Lanczos backend (`--lanczos block`, eq. 2.6g) against ARPACK's (eq. 2.6c): same modes, and the same
-// subspace beyond the pairs the boundary may cut (as in SingleShiftEqualsSlicedRun).
+// The block Lanczos backend (`--lanczos block`, eq. 2.6g) against ARPACK's (eq. 2.6c): same modes, and the
+// same subspace beyond the pairs the boundary may cut (as in SingleShiftEqualsSlicedRun).
 TEST(SlicingEigensolver, BlockAndArpackBackendsAgree) {
   const Reference& r = cyclic_beam();
   ModeSelection selection;
