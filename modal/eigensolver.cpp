@@ -61,16 +61,17 @@ RowMajorMatrix times(const Sparse& a, Symmetry symmetry, const RowMajorMatrix& x
   return y;
 }
 
-// ΦᵀAΦ by chunks of Φ's columns; the lower triangle from the upper one for a symmetric or skew A.
+// ΦᵀAΦ by chunks of Φ's columns (OpenBLAS GEMM); the lower triangle from the upper one for a symmetric or
+// skew A.
 Eigen::MatrixXd project_chunked(const Sparse& a, const Eigen::MatrixXd& phi) {
   const Symmetry symmetry = symmetry_of(a);
   const Eigen::Index m = phi.cols();
   Eigen::MatrixXd projected(m, m);
   for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
     const Eigen::Index width = std::min(kChunk, m - begin);
-    const RowMajorMatrix a_phi = times(a, symmetry, phi.middleCols(begin, width));
+    const Eigen::MatrixXd a_phi = times(a, symmetry, phi.middleCols(begin, width));
     const Eigen::Index rows = symmetry == Symmetry::general ? m : begin + width;
-    projected.block(0, begin, rows, width).noalias() = phi.leftCols(rows).transpose() * a_phi;
+    projected.block(0, begin, rows, width) = blas::transposed_product(phi.leftCols(rows), a_phi);
   }
   if (symmetry != Symmetry::general) {
     const Eigen::MatrixXd upper = projected.transpose();
@@ -135,15 +136,7 @@ Eigen::MatrixXd symmetric_times(const Sparse& a, const Eigen::Ref<const Eigen::M
 }
 
 void m_orthonormalise_ascending(const Sparse& mass, Eigen::MatrixXd& phi) {
-  const Eigen::Index m = phi.cols();
-  const Symmetry m_symmetry = symmetry_of(mass);
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(m, m);  // upper triangle
-  for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
-    const Eigen::Index width = std::min(kChunk, m - begin);
-    const Eigen::MatrixXd m_phi = times(mass, m_symmetry, phi.middleCols(begin, width));
-    gram.block(0, begin, begin + width, width) = blas::transposed_product(phi.leftCols(begin + width), m_phi);
-  }
-  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> cholesky(gram);
+  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> cholesky(project_chunked(mass, phi));
   if (cholesky.info() != Eigen::Success) {
     throw NumericalError("M-orthonormalisation: the modes are linearly dependent (Gram matrix not definite)");
   }
@@ -182,6 +175,8 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
   quality.round_off_floor.resize(m);
   const Symmetry k_symmetry = symmetry_of(stiffness), m_symmetry = symmetry_of(mass);
   const Sparse k_magnitude = stiffness.cwiseAbs();
+  // A rigid-body mode with K φ = 0 exactly: no digits to lose, nothing to compare.
+  const double inf = std::numeric_limits<double>::infinity();
   for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
     const Eigen::Index width = std::min(kChunk, m - begin);
     const RowMajorMatrix phi = modes.shapes.middleCols(begin, width);
@@ -191,8 +186,6 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
       const double lambda = modes.omega(begin + j) * modes.omega(begin + j);
       const double residual = (k_phi.col(j) - lambda * m_phi.col(j)).norm(), response = k_phi.col(j).norm();
       quality.backward_error(begin + j) = residual / ((k_norm + lambda * m_norm) * phi.col(j).norm());
-      // A rigid-body mode with K φ = 0 exactly: no digits to lose, nothing to compare.
-      const double inf = std::numeric_limits<double>::infinity();
       quality.relative_residual(begin + j) =
           response > 0.0 ? residual / response : (residual > 0.0 ? inf : 0.0);
       quality.round_off_floor(begin + j) =

@@ -105,7 +105,7 @@ std::string mode_numbers_text(const std::vector<Eigen::Index>& numbers) {
 
 ChosenModes read_chosen_modes(const std::filesystem::path& modes_path,
                               const std::vector<Eigen::Index>& numbers) {
-  const io::ArtifactReader reader(modes_path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader = open_modes_artifact(modes_path);
   const Eigen::VectorXd omega = reader.read_vector("omega");
   ChosenModes chosen{numbers, Eigen::VectorXd(numbers.size()), {}};
   chosen.shapes.resize(reader.read_columns("shapes", 0, 0).rows(), static_cast<Eigen::Index>(numbers.size()));
@@ -125,7 +125,7 @@ ChosenModes read_chosen_modes(const std::filesystem::path& modes_path,
 
 bool require_modes_on_mesh(const std::filesystem::path& modes_path, const std::filesystem::path& mesh_path,
                            const mesher::RailMesh& mesh) {
-  const io::ArtifactReader modes(modes_path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+  const io::ArtifactReader modes = open_modes_artifact(modes_path);
   const Eigen::Index dofs = modes.read_columns("shapes", 0, 0).rows();
   if (dofs != mesh.dof_count())
     throw InputError("file " + quoted(modes_path) + " holds modes of " + std::to_string(dofs) +

@@ -95,13 +95,17 @@ void write_modes(const EigenPairs& modes, const ModeQuality& quality, const Redu
   writer.set_attribute("", "max_orthonormality_error", quality.orthonormality_error);
 }
 
+io::ArtifactReader open_modes_artifact(const std::filesystem::path& path) {
+  return io::ArtifactReader(path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+}
+
 Eigen::Index stored_mode_count(const std::filesystem::path& path) {
-  const io::ArtifactReader reader(path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader = open_modes_artifact(path);
   return reader.read_vector("omega").size();
 }
 
 void require_modes_of(const std::filesystem::path& modes_path, const std::filesystem::path& fe_path) {
-  const io::ArtifactReader reader(modes_path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader = open_modes_artifact(modes_path);
   const std::string fe_sha256 = io::sha256_of_file(fe_path);
   for (const io::InputRecord& input : reader.header().inputs) {
     if (input.sha256 == fe_sha256) return;
@@ -111,7 +115,7 @@ void require_modes_of(const std::filesystem::path& modes_path, const std::filesy
 }
 
 ReducedModel read_reduced_model(const std::filesystem::path& path, Eigen::Index modes) {
-  const io::ArtifactReader reader(path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader = open_modes_artifact(path);
   const Eigen::VectorXd omega = reader.read_vector("omega");
   const Eigen::Index stored = omega.size();
   if (modes < 1 || modes > stored) {

@@ -12,12 +12,9 @@
 #include <Eigen/Dense>
 #include <filesystem>
 
+#include "common/artifact.hpp"
 #include "modal/eigensolver.hpp"
 #include "modal/fe_model.hpp"
-
-namespace railmodal::io {
-class ArtifactWriter;
-}
 
 namespace railmodal::modal {
 
@@ -56,6 +53,8 @@ void write_modes(const EigenPairs& modes, const ModeQuality& quality, const Redu
 // artifact (never the full mode shapes). InputError naming the file when it
 // holds fewer modes or is inconsistent.
 ReducedModel read_reduced_model(const std::filesystem::path& path, Eigen::Index modes);
+// A railmodal.modes artifact opened for reading, of any version this build reads; errors name the file.
+io::ArtifactReader open_modes_artifact(const std::filesystem::path& path);
 // The number of modes a railmodal.modes artifact holds.
 Eigen::Index stored_mode_count(const std::filesystem::path& path);
 // InputError unless the modes artifact was computed from this FE artifact

@@ -79,7 +79,7 @@ struct StoredModes {
   Eigen::VectorXd hz;
 };
 StoredModes stored_modes(const std::string& path) {
-  const io::ArtifactReader reader(path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader = open_modes_artifact(path);
   return {reader.read_matrix("shapes"), reader.read_vector("omega") / (2.0 * std::numbers::pi)};
 }
 

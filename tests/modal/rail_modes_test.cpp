@@ -88,7 +88,7 @@ class RailModes : public testing::ScratchDirTest {
 
 // ω and the M-normalised shapes of a modes artifact.
 EigenPairs stored_pairs(const std::string& path) {
-  const io::ArtifactReader reader(path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader = open_modes_artifact(path);
   return {reader.read_vector("omega"), reader.read_matrix("shapes")};
 }
 
@@ -215,7 +215,7 @@ TEST_F(RailModes, StaticCorrectionIdentityHoldsInEachDirectionOfTheContactNode) 
 
   // The modal part is Φ_c K̃⁻¹ Φ_cᵀ of the first m stored shapes, K̃ = Φᵀ K_eq Φ projected afresh (eq. 2.8;
   // the tool uses diag(ω²) for Φᵀ(K + Kw)Φ, equal to the eigenvalues' round-off, ε λ_max ~ 1e-9 relative).
-  const io::ArtifactReader reader(modes_path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader = open_modes_artifact(modes_path);
   const Eigen::MatrixXd phi = reader.read_columns("shapes", 0, kKeptModes);
   const Eigen::MatrixXd phi_c = phi(fe.contact_dofs, Eigen::all);
   const Eigen::MatrixXd k_modal = phi.transpose() * (equivalent_stiffness(fe, kSpeed) * phi);
@@ -253,7 +253,7 @@ TEST_F(RailModes, ReducedModelReadBackIsTheLeadingBlockAndAFreshProjection) {
   // 120 at once, so blocked products may sum in another order: round-off, n ε ~ 1e-13 of each norm
   // (measured: identical).
   const FeModel fe = read_fe_model(fe_path);
-  const io::ArtifactReader reader(modes_path, kModesSchema, kModesOldestReadableVersion, kModesSchemaVersion);
+  const io::ArtifactReader reader = open_modes_artifact(modes_path);
   const EigenPairs pairs{first.omega, reader.read_columns("shapes", 0, kKeptModes)};
   const ReducedModel fresh = project(fe, pairs, first.zeta);
   double worst_projection = 0.0;
