@@ -17,7 +17,6 @@ class UniformSeries {
   // InputError naming `what` for fewer than two samples or a spacing that is not positive and finite.
   UniformSeries(Eigen::VectorXd samples, double spacing, Ends ends, std::string_view what);
   double at(double x) const;
-  double spacing() const { return spacing_; }
   // Abscissa of the last sample, (n−1)·spacing.
   double end() const { return spacing_ * static_cast<double>(samples_.size() - 1); }
 
