@@ -8,6 +8,7 @@ namespace railmodal::log {
 namespace {
 std::string program = "railmodal";
 bool quiet_mode = false;
+thread_local std::string context;  // of Context
 }  // namespace
 
 void set_program(const std::string& name) {
@@ -20,8 +21,22 @@ bool quiet() {
   return quiet_mode;
 }
 
+Context::Context(const std::string& label) : previous_(context) {
+  context += label + ": ";
+}
+Context::~Context() {
+  context = previous_;
+}
+
 void detail::emit(const char* tag, const std::string& text) {
-  std::cerr << program + ": " + tag + text + "\n";
+  std::cerr << program + ": " + context + tag + text + "\n";
+}
+
+double Stopwatch::lap() {
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+  return seconds;
 }
 
 Progress::Progress(std::string what, long long total, std::chrono::steady_clock::duration interval)

@@ -23,6 +23,19 @@ std::string cat(const Parts&... parts) {
   return text.str();
 }
 
+// While it lives, the lines this thread prints carry "<label>: " after the program name (which of several
+// concurrent tasks said what); nested contexts chain.
+class Context {
+ public:
+  explicit Context(const std::string& label);
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+ private:
+  std::string previous_;
+};
+
 namespace detail {
 // Writes "<program>: <tag><text>\n" to stderr in one write.
 void emit(const char* tag, const std::string& text);
@@ -43,6 +56,16 @@ template <class... Parts>
 void error(const Parts&... parts) {
   detail::emit("error: ", cat(parts...));
 }
+
+// Wall-clock seconds of the steps of a tool, for its report: lap() returns the seconds since the previous
+// lap (or construction).
+class Stopwatch {
+ public:
+  double lap();
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
 
 // Progress of long work, at most one line per `interval`:
 //   "<program>: <what> 3/8 (37%)"

@@ -7,6 +7,8 @@ add_library(railmodal_modal
   eigensolver.cpp
   slicing_eigensolver.cpp
   fe_model.cpp
+  mirror_split_eigensolver.cpp
+  mirror_symmetry.cpp
   mode_export.cpp
   moving_load_closed_form.cpp
   reduced_model.cpp

@@ -32,4 +32,19 @@ void solve_upper_on_right(const Columns& r, Eigen::Ref<Eigen::MatrixXd> y) {
               r.data(), r.outerStride(), y.data(), y.outerStride());
 }
 
+int threads() {
+  return openblas_get_num_threads();
+}
+
+SerialKernels::SerialKernels()
+    : blas_threads_(openblas_get_num_threads()), eigen_threads_(Eigen::nbThreads()) {
+  openblas_set_num_threads(1);
+  Eigen::setNbThreads(1);
+}
+
+SerialKernels::~SerialKernels() {
+  openblas_set_num_threads(blas_threads_);
+  Eigen::setNbThreads(eigen_threads_);
+}
+
 }  // namespace railmodal::modal::blas

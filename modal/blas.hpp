@@ -25,4 +25,20 @@ void subtract_product(Eigen::Ref<Eigen::MatrixXd> y, const Columns& a, const Col
 // Y ← Y R⁻¹ in place, R upper triangular (square, Y's column count).
 void solve_upper_on_right(const Columns& r, Eigen::Ref<Eigen::MatrixXd> y);
 
+// OpenBLAS's thread count (OPENBLAS_NUM_THREADS, else the cores).
+int threads();
+
+// OpenBLAS and Eigen on one thread each while it lives (work split between threads of the caller's own),
+// the previous thread counts restored after. Both settings are process-wide: one at a time.
+class SerialKernels {
+ public:
+  SerialKernels();
+  ~SerialKernels();
+  SerialKernels(const SerialKernels&) = delete;
+  SerialKernels& operator=(const SerialKernels&) = delete;
+
+ private:
+  int blas_threads_, eigen_threads_;
+};
+
 }  // namespace railmodal::modal::blas

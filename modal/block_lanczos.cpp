@@ -259,7 +259,10 @@ void restart(Basis& basis, const Ritz& ritz, Eigen::Index keep) {
   basis.size = keep;
 }
 
-// The converged Ritz pairs among the `wanted` nearest σ as eigenpairs λ = σ + 1/θ, λ ascending.
+// The converged Ritz pairs among the `wanted` nearest σ as eigenpairs λ = σ + 1/θ, λ ascending, each
+// vector purified by one step of inverse iteration, y ← OP y / θ = y + X B s / θ (ARPACK's dseupd does the
+// same in mode 3): the residual of y', (K − λM) y' = −M X B s / θ², is the Ritz estimate ‖B s‖ scaled by M,
+// where that of y, −(K − σM) X B s / θ, carries the large eigenvalues of K left in X (eq. 2.6h).
 Pairs converged_pairs(const Basis& basis, const Ritz& ritz, Eigen::Index wanted, double sigma,
                       double tolerance) {
   std::vector<Eigen::Index> chosen;
@@ -268,8 +271,13 @@ Pairs converged_pairs(const Basis& basis, const Ritz& ritz, Eigen::Index wanted,
   }
   std::sort(chosen.begin(), chosen.end(),
             [&](Eigen::Index a, Eigen::Index b) { return 1.0 / ritz.theta(a) < 1.0 / ritz.theta(b); });
-  Pairs pairs{(sigma + ritz.theta(chosen).array().inverse()).matrix(), {}};
-  pairs.vectors = product(basis.v.leftCols(basis.size), ritz.s(Eigen::all, chosen));
+  const Vector inverse_theta = ritz.theta(chosen).array().inverse();
+  const Matrix s = ritz.s(Eigen::all, chosen);
+  Pairs pairs{(sigma + inverse_theta.array()).matrix(), product(basis.v.leftCols(basis.size), s)};
+  if (basis.next > 0) {
+    const Matrix correction = basis.coupling * s * inverse_theta.asDiagonal();
+    blas::gemm(CblasNoTrans, 1.0, basis.v.middleCols(basis.size, basis.next), correction, 1.0, pairs.vectors);
+  }
   return pairs;
 }
 
@@ -289,7 +297,11 @@ Pairs block_nearest_eigenpairs(ShiftedPencil& pencil, const Sparse& mass, Eigen:
   const Eigen::Index max_basis = std::min(n, 2 * nev + 2 * b), capacity = max_basis + b;
   Basis basis{Matrix(n, capacity), Matrix(n, capacity), Matrix::Zero(capacity, capacity), {}};
   std::mt19937_64 random(options.seed);
-  Matrix x = random_block(n, b, random), mx;
+  // The start block in the range of OP (ARPACK's dgetv0 does the same): a random block has components
+  // along every eigenvector of K, which the Ritz vectors would keep at round-off times their size, and
+  // K's large eigenvalues turn into residuals (eq. 2.6g).
+  Matrix x = symmetric_times(mass, random_block(n, b, random)), mx;
+  pencil.solve(x.data(), b);
   orthonormalise(basis.v.leftCols(0), basis.mv.leftCols(0), mass, x, mx, random);
   set_next_block(basis, x, mx);
   basis.coupling = Matrix::Zero(basis.next, 0);

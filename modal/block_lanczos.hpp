@@ -21,8 +21,8 @@ struct BlockLanczosOptions {
   // Right-hand sides per solve (the columns of a block); 8 was the fastest of 4, 8, 16, 32 on the 36k-DOF
   // rail (docs/validation.md, "Eigensolver cost").
   Eigen::Index block_size = 8;
-  // A Ritz pair (θ, y) is converged when ‖OP y − θ y‖_M ≤ tolerance |θ| (ARPACK's test). It does not
-  // bound the relative residual of the low modes of a slice (docs/formulation.md §2.6, eq. 2.6g).
+  // A Ritz pair (θ, y) is converged when ‖OP y − θ y‖_M ≤ tolerance |θ| (ARPACK's test); the relative
+  // residual of the purified vector is that scaled by M (docs/formulation.md §2.6, eqs. 2.6g-2.6h).
   double tolerance = 1e-12;
   // Thick restarts before giving up; the pairs converged by then are returned.
   int max_restarts = 100;

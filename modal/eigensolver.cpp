@@ -50,16 +50,31 @@ Symmetry symmetry_of(const Sparse& a) {
   return Symmetry::general;
 }
 
-// A X, X row-major: for Aᵀ = ±A, A's CSC arrays read as CSR are ±A, whose product Eigen splits by rows
-// between its OpenMP threads; otherwise the column-major product, one pass over A, serial.
-RowMajorMatrix times(const Sparse& a, Symmetry symmetry, const RowMajorMatrix& x) {
-  if (symmetry == Symmetry::general || !a.isCompressed()) return a * x;
+// Y = A X, X and Y row-major (Y's storage reused when its size fits: no fresh pages per chunk, which cost
+// more than the product on this machine): for Aᵀ = ±A, A's CSC arrays read as CSR are ±A, whose product
+// Eigen splits by rows between its OpenMP threads; otherwise the column-major product, one pass over A,
+// serial.
+void times(const Sparse& a, Symmetry symmetry, const RowMajorMatrix& x, RowMajorMatrix& y) {
+  if (symmetry == Symmetry::general || !a.isCompressed()) {
+    y.noalias() = a * x;
+    return;
+  }
   const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> transposed(
       a.cols(), a.rows(), a.nonZeros(), a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr());
-  RowMajorMatrix y = transposed * x;
+  y.noalias() = transposed * x;
   if (symmetry == Symmetry::skew) y = -y;
-  return y;
 }
+
+// The chunk buffers of a pass over Φ's columns: kChunk columns of Φ row-major, A times them (row-major for
+// the product, column-major for the GEMM), allocated once for all chunks.
+struct ChunkBuffers {
+  RowMajorMatrix phi, a_phi;
+  Eigen::MatrixXd a_phi_columns;
+  // Reallocates only when the width changes (the last chunk).
+  void load(const Eigen::MatrixXd& shapes, Eigen::Index begin, Eigen::Index width) {
+    phi = shapes.middleCols(begin, width);
+  }
+};
 
 // ΦᵀAΦ by chunks of Φ's columns (OpenBLAS GEMM); the lower triangle from the upper one for a symmetric or
 // skew A.
@@ -67,11 +82,15 @@ Eigen::MatrixXd project_chunked(const Sparse& a, const Eigen::MatrixXd& phi) {
   const Symmetry symmetry = symmetry_of(a);
   const Eigen::Index m = phi.cols();
   Eigen::MatrixXd projected(m, m);
+  ChunkBuffers chunk;
   for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
     const Eigen::Index width = std::min(kChunk, m - begin);
-    const Eigen::MatrixXd a_phi = times(a, symmetry, phi.middleCols(begin, width));
+    chunk.load(phi, begin, width);
+    times(a, symmetry, chunk.phi, chunk.a_phi);
+    chunk.a_phi_columns = chunk.a_phi;
     const Eigen::Index rows = symmetry == Symmetry::general ? m : begin + width;
-    projected.block(0, begin, rows, width) = blas::transposed_product(phi.leftCols(rows), a_phi);
+    blas::gemm(CblasTrans, 1.0, phi.leftCols(rows), chunk.a_phi_columns, 0.0,
+               projected.block(0, begin, rows, width));
   }
   if (symmetry != Symmetry::general) {
     const Eigen::MatrixXd upper = projected.transpose();
@@ -132,7 +151,9 @@ EigenPairs DenseEigensolver::lowest_modes(const Eigen::SparseMatrix<double>& sti
 }
 
 Eigen::MatrixXd symmetric_times(const Sparse& a, const Eigen::Ref<const Eigen::MatrixXd>& x) {
-  return times(a, Symmetry::symmetric, x);
+  RowMajorMatrix y;
+  times(a, Symmetry::symmetric, x, y);
+  return y;
 }
 
 void m_orthonormalise_ascending(const Sparse& mass, Eigen::MatrixXd& phi) {
@@ -177,24 +198,37 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
   const Sparse k_magnitude = stiffness.cwiseAbs();
   // A rigid-body mode with K φ = 0 exactly: no digits to lose, nothing to compare.
   const double inf = std::numeric_limits<double>::infinity();
+  ChunkBuffers chunk, magnitude, mass_chunk;
   for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
     const Eigen::Index width = std::min(kChunk, m - begin);
-    const RowMajorMatrix phi = modes.shapes.middleCols(begin, width);
-    const RowMajorMatrix k_phi = times(stiffness, k_symmetry, phi), m_phi = times(mass, m_symmetry, phi);
-    const RowMajorMatrix k_magnitude_phi = times(k_magnitude, k_symmetry, phi.cwiseAbs());
-    for (Eigen::Index j = 0; j < width; ++j) {
-      const double lambda = modes.omega(begin + j) * modes.omega(begin + j);
-      const double residual = (k_phi.col(j) - lambda * m_phi.col(j)).norm(), response = k_phi.col(j).norm();
-      quality.backward_error(begin + j) = residual / ((k_norm + lambda * m_norm) * phi.col(j).norm());
-      quality.relative_residual(begin + j) =
-          response > 0.0 ? residual / response : (residual > 0.0 ? inf : 0.0);
-      quality.round_off_floor(begin + j) =
-          response > 0.0 ? std::numeric_limits<double>::epsilon() * k_magnitude_phi.col(j).norm() / response
-                         : inf;
+    chunk.load(modes.shapes, begin, width);
+    times(stiffness, k_symmetry, chunk.phi, chunk.a_phi);
+    times(mass, m_symmetry, chunk.phi, mass_chunk.a_phi);
+    magnitude.phi = chunk.phi.cwiseAbs();
+    times(k_magnitude, k_symmetry, magnitude.phi, magnitude.a_phi);
+    const RowMajorMatrix &k_phi = chunk.a_phi, &m_phi = mass_chunk.a_phi;
+    // Squared norms of the chunk's columns, row by row (contiguous in the row-major chunks).
+    const Eigen::ArrayXd lambda = modes.omega.segment(begin, width).array().square();
+    Eigen::ArrayXd residual = Eigen::ArrayXd::Zero(width), response = residual, floor = residual,
+                   norm = residual;
+    for (Eigen::Index i = 0; i < k_phi.rows(); ++i) {
+      residual += (k_phi.row(i).array().transpose() - lambda * m_phi.row(i).array().transpose()).square();
+      response += k_phi.row(i).array().transpose().square();
+      floor += magnitude.a_phi.row(i).array().transpose().square();
+      norm += chunk.phi.row(i).array().transpose().square();
     }
-    // ΦᵀMΦ − I on the chunk's columns, above the diagonal only when M is symmetric.
+    residual = residual.sqrt(), response = response.sqrt(), floor = floor.sqrt(), norm = norm.sqrt();
+    for (Eigen::Index j = 0; j < width; ++j) {
+      quality.backward_error(begin + j) = residual(j) / ((k_norm + lambda(j) * m_norm) * norm(j));
+      quality.relative_residual(begin + j) =
+          response(j) > 0.0 ? residual(j) / response(j) : (residual(j) > 0.0 ? inf : 0.0);
+      quality.round_off_floor(begin + j) =
+          response(j) > 0.0 ? std::numeric_limits<double>::epsilon() * floor(j) / response(j) : inf;
+    }
+    // ΦᵀMΦ − I on the chunk's columns (OpenBLAS GEMM), above the diagonal only when M is symmetric.
     const Eigen::Index rows = m_symmetry == Symmetry::general ? m : begin + width;
-    Eigen::MatrixXd gram = modes.shapes.leftCols(rows).transpose() * m_phi;
+    mass_chunk.a_phi_columns = m_phi;
+    Eigen::MatrixXd gram = blas::transposed_product(modes.shapes.leftCols(rows), mass_chunk.a_phi_columns);
     gram.block(begin, 0, width, width).diagonal().array() -= 1.0;
     quality.orthonormality_error = std::max(quality.orthonormality_error, gram.cwiseAbs().maxCoeff());
   }

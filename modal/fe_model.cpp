@@ -96,12 +96,16 @@ void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer) {
   writer.write("matrices/Kcw", fe.Kcw, "N s/m^2");
   writer.write("dofs/contact", fe.contact_dofs, "index");
   writer.write("dofs/output", fe.output_dofs, "index");
+  if (fe.mirror) {
+    writer.write("dofs/mirror", fe.mirror->dof, "index");
+    writer.write("dofs/mirror_sign", fe.mirror->sign, "1");
+  }
   writer.set_attribute("", "model", fe.model);
   writer.set_attribute("", "n_dofs", static_cast<long long>(fe.dof_count()));
 }
 
 FeModel read_fe_model(const std::filesystem::path& path) {
-  const io::ArtifactReader reader(path, kFeSchema, kFeSchemaVersion, kFeSchemaVersion);
+  const io::ArtifactReader reader(path, kFeSchema, kFeOldestReadableVersion, kFeSchemaVersion);
   FeModel fe;
   fe.model = reader.string_attribute("", "model").value_or(kBeamModel);
   fe.M = reader.read_sparse("matrices/M");
@@ -123,11 +127,16 @@ FeModel read_fe_model(const std::filesystem::path& path) {
     throw InputError("file '" + path.string() + "', dataset 'dofs/contact': no loaded DOF");
   check_dofs(reader, "dofs/contact", fe.contact_dofs, n);
   check_dofs(reader, "dofs/output", fe.output_dofs, n);
+  if (reader.has("dofs/mirror")) {
+    fe.mirror = MirrorMap{reader.read_index_vector("dofs/mirror", n),
+                          reader.read_index_vector("dofs/mirror_sign", n)};
+    validate(*fe.mirror, n, "file '" + path.string() + "', datasets 'dofs/mirror', 'dofs/mirror_sign'");
+  }
   return fe;
 }
 
 BeamProperties read_beam_properties(const std::filesystem::path& fe_path) {
-  const io::ArtifactReader reader(fe_path, kFeSchema, kFeSchemaVersion, kFeSchemaVersion);
+  const io::ArtifactReader reader(fe_path, kFeSchema, kFeOldestReadableVersion, kFeSchemaVersion);
   const auto model = reader.string_attribute("", "model");
   if (model != kBeamModel) {
     throw InputError("file '" + fe_path.string() + "': root attribute 'model' is '" +

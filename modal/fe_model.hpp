@@ -10,10 +10,12 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "mesher/beam_mesh.hpp"
 #include "modal/beam_element.hpp"
+#include "modal/mirror_symmetry.hpp"
 
 namespace railmodal::io {
 class ArtifactWriter;
@@ -24,7 +26,9 @@ namespace railmodal::modal {
 using SparseMatrix = Eigen::SparseMatrix<double>;  // CSC
 
 inline constexpr const char* kFeSchema = "railmodal.fe";
-inline constexpr int kFeSchemaVersion = 1;
+// Version 2 adds the optional mirror map (dofs/mirror, dofs/mirror_sign); version 1 is still read.
+inline constexpr int kFeSchemaVersion = 2;
+inline constexpr int kFeOldestReadableVersion = 1;
 inline constexpr const char* kBeamModel = "beam1d_moving_frame";
 
 struct FeModel {
@@ -32,6 +36,7 @@ struct FeModel {
   SparseMatrix M, K, G, A, Kw, Cw, Kcw;  // eqs. 2.1–2.4, n_dofs square
   Eigen::VectorXi contact_dofs;          // loaded DOFs
   Eigen::VectorXi output_dofs;
+  std::optional<MirrorMap> mirror;  // the reflection y → −y when the mesh is mirror-symmetric
 
   Eigen::Index dof_count() const { return M.rows(); }
 };

@@ -173,6 +173,24 @@ Run next_run(ShiftedPencil& pencil, double lower, Eigen::Index count_lower, cons
   return run;
 }
 
+// The last run of a sweep to λ_stop, once the N_stop − N(lower) eigenvalues left below it are at most
+// 2 nev (eq. 2.6c; the spacing-based placement of next_run overshoots λ_stop where the density jumps): the
+// shift in the middle of [lower, λ_top], λ_top just above λ_stop with at least one eigenvalue in (λ_stop,
+// λ_top] (so the closing boundary finds a gap above the last wanted mode), nev the inertia count of the
+// interval, whose eigenvalues are then exactly the nev nearest the shift.
+Run closing_run(ShiftedPencil& pencil, double lower, Eigen::Index count_lower, double lambda_stop,
+                Eigen::Index count_stop, const NearestPairs& nearest) {
+  double margin = 0.02 * (lambda_stop - lower);
+  Eigen::Index count_top = count_stop;
+  for (int widening = 0; count_top == count_stop && count_top < pencil.size(); ++widening) {
+    if (widening > 0) margin *= 2.0;
+    pencil.factorize(lambda_stop + margin);
+    count_top = pencil.negative_pivots();
+  }
+  pencil.factorize(0.5 * (lower + lambda_stop + margin));
+  return run_at_shift(pencil, count_top - count_lower, nearest);
+}
+
 // A boundary just above the `wanted` lowest of the modes a run found beyond
 // its shift: the middle of the widest relative gap after the wanted-th among
 // the points σ, λ_1, λ_2, … (the next ten gaps; never inside a cluster); none
@@ -239,6 +257,12 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
     }
     return block_nearest_eigenpairs(shifted, mass, nev, {.block_size = options_.block_size});
   };
+  // A frequency limit's inertia count N_stop: the size of the last run (closing_run).
+  std::optional<Eigen::Index> count_stop;
+  if (std::isfinite(lambda_stop)) {
+    pencil.factorize(lambda_stop);
+    count_stop = pencil.negative_pivots();
+  }
   pencil.factorize(-1e-8 * lambda_scale);
   if (pencil.negative_pivots() != 0) {
     throw NumericalError(log::cat("slicing eigensolver: ", pencil.negative_pivots(), " eigenvalues below ",
@@ -297,7 +321,9 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
     if (closing || pencil.negative_pivots() >= n - 1) break;
     lower = *upper;
     count_lower = pencil.negative_pivots();
-    run = next_run(pencil, lower, count_lower, slices.back(), nev, lambda_scale, nearest);
+    run = count_stop && *count_stop - count_lower <= 2 * nev
+              ? closing_run(pencil, lower, count_lower, lambda_stop, *count_stop, nearest)
+              : next_run(pencil, lower, count_lower, slices.back(), nev, lambda_scale, nearest);
     ++index, attempt = 0;
   }
   log::info("slicing: ", found, " modes in ", slices.size(), " slices, ", pencil.factorizations(),

@@ -16,10 +16,10 @@ struct SlicingOptions {
   enum class Lanczos { arpack, block };
   // nev of a run: the modes per slice (Krylov basis 2 nev + 20, or 2 nev + 2 block_size).
   Eigen::Index modes_per_slice = 100;
-  // ARPACK: the block sweep is 1.5-1.7x faster on the paper rail, but its modes stop at the Ritz estimate
-  // ‖B s‖ ≤ 1e-12 |θ|, which leaves relative residuals ‖(K − λM)φ‖/‖Kφ‖ up to 3e-6 on the low modes
-  // (ARPACK's: at their round-off floor; docs/validation.md, "Eigensolver cost").
-  Lanczos lanczos = Lanczos::arpack;
+  // Block: its sweep is 1.5-1.7x faster than ARPACK's on the paper rail, with relative residuals at the
+  // same round-off floors (start block in the range of OP, purified Ritz vectors: docs/formulation.md
+  // eqs. 2.6g-2.6h; docs/validation.md, "Eigensolver cost").
+  Lanczos lanczos = Lanczos::block;
   Eigen::Index block_size = BlockLanczosOptions{}.block_size;
   // Test hook: in this slice (0-based) drop the highest mode found on every
   // attempt, so the inertia check must fail (-1: off).

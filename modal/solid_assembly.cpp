@@ -205,6 +205,9 @@ FeModel assemble_rail(const mesher::RailMesh& mesh, const SolidMaterial& materia
   };
   fe.contact_dofs = dofs_of(Eigen::VectorXi::Constant(1, mesh.contact_node));
   fe.output_dofs = dofs_of(mesh.output_nodes);
+  // 4. The mirror map when the nodes are symmetric about y = 0 (a mirror-meshed section, eq. 2.6i): to
+  //    1e-9 of the mesh's extent, where the mesher's images agree to round-off.
+  fe.mirror = mirror_map_of_nodes(mesh.nodes, 1e-9);
   return fe;
 }
 

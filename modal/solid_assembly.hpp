@@ -37,7 +37,8 @@ struct WinklerBed {
 void validate(const WinklerBed& bed, const std::string& source);
 
 // The FE model of eq. (R) for the rail mesh; contact DOFs = x, y, z of the contact node, output DOFs =
-// x, y, z of each output node (3 per node, in node order). Summed on the node adjacency pattern, layers
+// x, y, z of each output node (3 per node, in node order); the mirror map when the nodes are symmetric
+// about y = 0. Summed on the node adjacency pattern, layers
 // of one colour in parallel (OpenMP; formulation §1.8).
 // NumericalError naming the element or face on a non-positive Jacobian; InputError if the mesh has bed
 // faces but no positive foot width.

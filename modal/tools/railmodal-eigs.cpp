@@ -6,6 +6,7 @@
 //   railmodal-eigs --fe beam.fe.h5 --modes 50 --modal-damping 0.01 -o beam.modes.h5
 //   railmodal-eigs --fe rail.fe.h5 --modes 2000 --solver slicing --slice-modes 120 -o rail.modes.h5
 //   railmodal-eigs --fe rail.fe.h5 --modes 500 --solver slicing --lanczos arpack -o rail.modes.h5
+//   railmodal-eigs --fe rail.fe.h5 --modes 500 --symmetry none -o rail.modes.h5
 //
 // Description: the base modes (K + Kw) φ = ω² M φ of a moving-frame FE model
 // (docs/formulation.md §2, eq. 2.6), M-normalised and ascending, each checked
@@ -15,7 +16,8 @@
 // modes is the leading block of what is stored (eq. 2.8). Writes
 // railmodal.modes (docs/artifacts.md). Solver: dense for small models,
 // spectrum-slicing shift-invert Lanczos with inertia counts (eqs. 2.6a–2.6f)
-// for large ones (--solver auto picks by the DOF count).
+// for large ones (--solver auto picks by the DOF count); a mirror-symmetric rail by symmetry class
+// (eq. 2.6i).
 #include <memory>
 #include <numbers>
 #include <string>
@@ -23,8 +25,10 @@
 #include "common/error.hpp"
 #include "common/log.hpp"
 #include "common/stage_tool.hpp"
+#include "modal/blas.hpp"
 #include "modal/eigensolver.hpp"
 #include "modal/fe_model.hpp"
+#include "modal/mirror_split_eigensolver.hpp"
 #include "modal/reduced_model.hpp"
 #include "modal/slicing_eigensolver.hpp"
 
@@ -71,10 +75,16 @@ int main(int argc, char** argv) {
                         "target number of modes per slice (slicing solver)");
   tool.app()
       .add_option("--lanczos", lanczos_name,
-                  "Lanczos of the slicing solver: arpack (one solve per step) or block")
+                  "Lanczos of the slicing solver: block (several solves per pass) or arpack (one per step)")
       ->check(CLI::IsMember({"arpack", "block"}));
   tool.app().add_option("--block-size", slicing.block_size,
                         "right-hand sides per solve of the block Lanczos (slicing solver)");
+  std::string symmetry = "auto";
+  tool.app()
+      .add_option("--symmetry", symmetry,
+                  "auto: solve the even and odd modes of a mirror-symmetric rail apart; none: the whole "
+                  "model at once")
+      ->check(CLI::IsMember({"auto", "none"}));
 
   return tool.run(argc, argv, [&] {
     railmodal::modal::ModeSelection selection;
@@ -87,26 +97,40 @@ int main(int argc, char** argv) {
     railmodal::io::check_destination(out_path, tool.overwrite());
 
     // 2. Read the FE matrices.
+    railmodal::log::Stopwatch clock;
     const railmodal::modal::FeModel fe = railmodal::modal::read_fe_model(fe_path);
+    railmodal::log::info("read ", fe.dof_count(), " DOFs in ", clock.lap(), " s");
 
     // 3. Base modes of the symmetric pencil (K + Kw, M) (eq. 2.6).
+    //    By symmetry class when the rail is mirror-symmetric (eq. 2.6i), the two classes in two processes
+    //    when OpenBLAS may use two threads.
     const railmodal::modal::SparseMatrix stiffness = fe.K + fe.Kw;
+    const auto solver = make_solver(solver_name, fe.dof_count(), slicing);
+    std::unique_ptr<railmodal::modal::SymmetricEigensolver> split;
+    if (symmetry == "auto" && fe.mirror) {
+      split = std::make_unique<railmodal::modal::MirrorSplitEigensolver>(
+          *solver, *fe.mirror, railmodal::modal::blas::threads() >= 2);
+    }
     const railmodal::modal::EigenPairs pairs =
-        make_solver(solver_name, fe.dof_count(), slicing)->lowest_modes(stiffness, fe.M, selection);
+        (split ? *split : *solver).lowest_modes(stiffness, fe.M, selection);
+    railmodal::log::info("solved for ", pairs.omega.size(), " modes in ", clock.lap(), " s");
 
     // 4. Check every mode independently of the solver (eq. 2.7).
     const railmodal::modal::ModeQuality quality = railmodal::modal::mode_quality(stiffness, fe.M, pairs);
     railmodal::modal::require_accurate(quality);
+    railmodal::log::info("checked the residuals and M-orthonormality in ", clock.lap(), " s");
 
     // 5. Project the moving-frame and bed matrices on the modes (eq. 2.7).
     const railmodal::modal::ReducedModel model =
         railmodal::modal::project(fe, pairs, Eigen::VectorXd::Constant(pairs.omega.size(), modal_damping));
+    railmodal::log::info("projected G, A, Cw, Kcw in ", clock.lap(), " s");
 
     // 6. Write the artifact.
     auto out = tool.create_artifact(out_path, railmodal::modal::kModesSchema,
                                     railmodal::modal::kModesSchemaVersion, {fe_path});
     railmodal::modal::write_modes(pairs, quality, model, out);
     out.commit();
+    railmodal::log::info("wrote the artifact in ", clock.lap(), " s");
     const double to_hz = 1.0 / (2.0 * std::numbers::pi);
     railmodal::log::info("wrote ", out_path, ": ", pairs.omega.size(), " modes, ", pairs.omega(0) * to_hz,
                          " to ", pairs.omega(pairs.omega.size() - 1) * to_hz, " Hz; max backward error ",

@@ -15,6 +15,8 @@ railmodal_add_test(rail_modes_test SOURCES rail_modes_test.cpp LIBS railmodal_mo
 add_dependencies(rail_modes_test railmodal-mesh-rail railmodal-assemble railmodal-eigs railmodal-static)
 # Spectrum-slicing shift-invert Lanczos eigensolver against the dense solver.
 railmodal_add_test(slicing_eigensolver_test SOURCES slicing_eigensolver_test.cpp LIBS railmodal_modal)
+# Modes by mirror-symmetry class against the whole model's, the mirror map and class bases of a UIC60 rail.
+railmodal_add_test(mirror_split_test SOURCES mirror_split_test.cpp LIBS railmodal_modal)
 # Block shift-invert Lanczos on a pencil with exactly repeated eigenvalues against the dense solver.
 railmodal_add_test(block_lanczos_test SOURCES block_lanczos_test.cpp LIBS railmodal_modal)
 # Not a test: wall time and peak memory of the slicing eigensolver on a 50k-DOF pencil.

@@ -154,8 +154,9 @@ TEST(BlockLanczos, ABasisFillingTheSpaceGivesEveryPair) {
     EXPECT_NEAR(result.pairs.lambda(r) / expected[r], 1.0, 1e-10) << "mode " << r;  // as above
   }
   expect_accurate(cube, result.pairs);
-  // One pass over the space: the columns of the basis, no restart.
-  EXPECT_LE(result.solves, cube.stiffness.rows());
+  // One pass over the space: the start block put into the range of OP, then the columns of the basis, no
+  // restart.
+  EXPECT_LE(result.solves, cube.stiffness.rows() + 8);
 }
 
 TEST(BlockLanczos, RunsAreReproducible) {

@@ -281,7 +281,8 @@ TEST_F(RailModes, ReducedModelReadBackIsTheLeadingBlockAndAFreshProjection) {
 TEST_F(RailModes, SlicedModesAreTheDenseSolversModes) {
   const std::string fe_path = rail_fe(false);
   const EigenPairs sliced = stored_pairs(modes(fe_path, "sliced.modes.h5", kSliced));
-  const EigenPairs dense = stored_pairs(modes(fe_path, "dense.modes.h5", "--solver dense"));
+  // The sliced modes by mirror-symmetry class (eq. 2.6i), the dense ones of the whole model.
+  const EigenPairs dense = stored_pairs(modes(fe_path, "dense.modes.h5", "--solver dense --symmetry none"));
   ASSERT_EQ(sliced.omega.size(), kStoredModes);
   ASSERT_EQ(dense.omega.size(), kStoredModes);
   const FeModel fe = read_fe_model(fe_path);
@@ -328,6 +329,33 @@ TEST_F(RailModes, SlicedModesAreASingleShiftsModes) {
   EXPECT_LT(shapes.worst_ratio, 1.0) << "group from mode " << shapes.worst_group_first_mode;
   std::printf("sliced vs single shift: worst |dω/ω| %.2e, worst subspace sine / (10 ε λ_max / gap) %.2e\n",
               worst_omega, shapes.worst_ratio);
+}
+
+TEST_F(RailModes, BlockLanczosModesReachTheRoundOffFloorAsArpacksDo) {
+  // The whole model (no symmetry split), sliced as above. Without its start block in the range of OP and
+  // its purified Ritz vectors (eq. 2.6g), the block Lanczos left components of K's highest modes in the
+  // low ones: relative residuals up to 830 times their round-off floor on this rail (measured), which
+  // require_accurate rejects; with them 30 times, as ARPACK's (max 30, median 1.0 floors).
+  const std::string fe_path = rail_fe(false);
+  const std::string block = modes(fe_path, "block.modes.h5", kSliced + " --lanczos block --symmetry none");
+  const EigenPairs arpack =
+      stored_pairs(modes(fe_path, "arpack.modes.h5", kSliced + " --lanczos arpack --symmetry none"));
+  const io::ArtifactReader reader = open_modes_artifact(block);
+  const Eigen::ArrayXd floors =
+      reader.read_vector("relative_residual").array() / reader.read_vector("round_off_floor").array();
+  EXPECT_LE(floors.maxCoeff(), 100.0);
+  // Both shift-invert: each λ to ~ε relative of |λ − σ| ≤ λ.
+  const Eigen::VectorXd omega = reader.read_vector("omega");
+  ASSERT_EQ(omega.size(), arpack.omega.size());
+  for (Eigen::Index r = 0; r < omega.size(); ++r) {
+    EXPECT_NEAR(omega(r) / arpack.omega(r), 1.0, 1e-10) << "mode " << r;
+  }
+  std::printf("block Lanczos: max relative residual %.1f round-off floors (median %.2f)\n", floors.maxCoeff(),
+              [&] {
+                std::vector<double> sorted(floors.begin(), floors.end());
+                std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+                return sorted[sorted.size() / 2];
+              }());
 }
 
 // ---------------------------------------------------------------- free segment, no bed

@@ -395,7 +395,8 @@ TEST(SolidAssembly, AssembleToolDispatchesOnTheRailMeshSchema) {
   const rmod::FeModel direct = rmod::assemble_rail(rail, material, bed);
   EXPECT_EQ((fe.K - direct.K).norm(), 0.0);
   EXPECT_EQ((fe.Kw - direct.Kw).norm(), 0.0);
-  const railmodal::io::ArtifactReader reader(fe_path, rmod::kFeSchema, 1, 1);
+  const railmodal::io::ArtifactReader reader(fe_path, rmod::kFeSchema, rmod::kFeSchemaVersion,
+                                             rmod::kFeSchemaVersion);
   EXPECT_EQ(reader.numeric_attribute("", "poisson").value_or(0), 0.28);
   EXPECT_EQ(reader.numeric_attribute("", "bed_stiffness_y").value_or(0), 0.5 * 43.7e6);
   // Not a mesh: the error names the file and the schemas accepted.

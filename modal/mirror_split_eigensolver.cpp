@@ -1,0 +1,294 @@
+#include "modal/mirror_split_eigensolver.hpp"
+
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <tuple>
+#include <utility>
+
+#include "common/error.hpp"
+#include "common/log.hpp"
+#include "modal/blas.hpp"
+#include "modal/shifted_pencil.hpp"
+
+namespace railmodal::modal {
+
+namespace {
+
+using Sparse = Eigen::SparseMatrix<double>;
+using Index = Eigen::Index;
+constexpr std::array<Parity, 2> kParities{Parity::even, Parity::odd};
+// Assembly sums the same element entries in another order for a node and its image: round-off only
+// (7.5e-15 measured on the paper rail's K).
+constexpr double kInvariance = 1e-12;
+
+double hz(double lambda) {
+  return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
+}
+
+struct ClassPencil {
+  Sparse basis, stiffness, mass;  // T, TᵀKT, TᵀMT
+};
+
+// The class solves of the two processes: the even class here, the odd one in a child (fork) whose ω and
+// shapes come back through shared memory of the size the inertia count fixed. Processes, not threads:
+// MUMPS keeps module-level state (its load balancing) and ARPACK SAVE variables, so two solves cannot share
+// one. Each process runs OpenBLAS and Eigen on one thread.
+class SharedPairs {
+ public:
+  SharedPairs(Index rows, Index columns) : rows_(rows), columns_(columns) {
+    bytes_ = sizeof(Header) + sizeof(double) * static_cast<std::size_t>(columns * (rows + 1));
+    memory_ = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (memory_ == MAP_FAILED) {
+      throw NumericalError(
+          log::cat("mirror split: no shared memory of ", bytes_ * 1e-9, " GB for the odd class"));
+    }
+    header() = Header{};
+  }
+  ~SharedPairs() { munmap(memory_, bytes_); }
+  SharedPairs(const SharedPairs&) = delete;
+  SharedPairs& operator=(const SharedPairs&) = delete;
+
+  // In the child: the class's pairs, or its failure.
+  void store(const EigenPairs& pairs) {
+    if (pairs.omega.size() != columns_ || pairs.shapes.rows() != rows_) {
+      fail(Failure::numerical, "mirror split: the odd class's modes do not fit the space reserved for them");
+      return;
+    }
+    Eigen::Map<Eigen::VectorXd>(data(), columns_) = pairs.omega;
+    Eigen::Map<Eigen::MatrixXd>(data() + columns_, rows_, columns_) = pairs.shapes;
+    header().failure = Failure::none;
+  }
+  enum class Failure { none, input, numerical, other };
+  void fail(Failure kind, const std::string& message) {
+    header().failure = kind;
+    const std::size_t size = std::min(message.size(), sizeof(Header::message) - 1);
+    std::copy_n(message.data(), size, header().message);
+    header().message[size] = '\0';
+  }
+  // In the parent, after the child has exited: the pairs, or the child's error rethrown.
+  EigenPairs take() const {
+    const std::string message = header().message;
+    switch (header().failure) {
+      case Failure::none:
+        return {Eigen::Map<const Eigen::VectorXd>(data(), columns_),
+                Eigen::Map<const Eigen::MatrixXd>(data() + columns_, rows_, columns_)};
+      case Failure::input:
+        throw InputError(message);
+      default:
+        throw NumericalError(message);
+    }
+  }
+
+ private:
+  struct Header {
+    Failure failure = Failure::other;  // until the child says otherwise (a crash)
+    char message[2048] = {};
+  };
+  Header& header() const { return *static_cast<Header*>(memory_); }
+  double* data() const { return reinterpret_cast<double*>(static_cast<char*>(memory_) + sizeof(Header)); }
+
+  Index rows_, columns_;
+  std::size_t bytes_ = 0;
+  void* memory_ = nullptr;
+};
+
+// solve(0) here and solve(1) in a child process at the same time, or one after the other when not
+// concurrent; the first failure rethrown after both have ended.
+template <class Solve>
+std::array<EigenPairs, 2> solve_classes(bool concurrent, Index odd_rows, Index odd_count,
+                                        const Solve& solve) {
+  std::array<EigenPairs, 2> pairs;
+  if (!concurrent) {
+    pairs[0] = solve(0);
+    pairs[1] = solve(1);
+    return pairs;
+  }
+  SharedPairs odd(odd_rows, odd_count);
+  std::cerr.flush();
+  const pid_t child = fork();
+  if (child < 0) throw NumericalError("mirror split: fork failed (no second process for the odd class)");
+  if (child == 0) {
+    try {
+      const blas::SerialKernels serial;
+      odd.store(solve(1));
+    } catch (const InputError& e) {
+      odd.fail(SharedPairs::Failure::input, e.what());
+    } catch (const std::exception& e) {
+      odd.fail(SharedPairs::Failure::numerical, e.what());
+    }
+    std::_Exit(0);  // no destructors or atexit handlers of the parent's state
+  }
+  std::exception_ptr even_failure;
+  try {
+    const blas::SerialKernels serial;
+    pairs[0] = solve(0);
+  } catch (...) {
+    even_failure = std::current_exception();
+    kill(child, SIGTERM);
+  }
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (even_failure) std::rethrow_exception(even_failure);
+  if (!WIFEXITED(status)) {
+    throw NumericalError(log::cat("mirror split: the odd class's process ended by signal ", WTERMSIG(status),
+                                  " (out of memory?)"));
+  }
+  pairs[1] = odd.take();
+  return pairs;
+}
+
+// Eigenvalues below λ of each class: the inertia of its pencil (eq. 2.6b), one factorisation per class.
+class ClassCounts {
+ public:
+  explicit ClassCounts(const std::array<ClassPencil, 2>& classes) {
+    for (int c = 0; c < 2; ++c) {
+      pencils_[c] = std::make_unique<ShiftedPencil>(classes[c].stiffness, classes[c].mass);
+    }
+  }
+  std::array<Index, 2> below(double lambda) {
+    std::array<Index, 2> counts{};
+    for (int c = 0; c < 2; ++c) {
+      pencils_[c]->factorize(lambda);
+      counts[c] = pencils_[c]->negative_pivots();
+    }
+    log::info("inertia: ", counts[0] + counts[1], " eigenvalues below ", hz(lambda), " Hz (", counts[0],
+              " even, ", counts[1], " odd)");
+    return counts;
+  }
+
+ private:
+  std::array<std::unique_ptr<ShiftedPencil>, 2> pencils_;
+};
+
+// A limit λ* with target ≤ N(λ*) ≤ target + target/50 + 8, N the count of both classes (eq. 2.6i): secant
+// steps on log N against log λ inside the bracket found so far, from λ₀ = λ_scale · target/n, the first
+// step with N ∝ λ^(1/2), the count of a waveguide's branches (a rail's; a solid's grows as λ^(3/2)).
+std::pair<double, std::array<Index, 2>> limit_for_count(ClassCounts& counts, Index target,
+                                                        double lambda_scale, Index dof_count) {
+  const Index slack = target / 50 + 8;
+  double lambda = lambda_scale * static_cast<double>(target) / static_cast<double>(dof_count);
+  double low = 0.0, high = std::numeric_limits<double>::infinity();
+  std::optional<std::pair<double, double>> previous;  // (log λ, log N)
+  for (int step = 0; step < 60; ++step) {
+    const std::array<Index, 2> below = counts.below(lambda);
+    const Index total = below[0] + below[1];
+    if (total >= target && total <= target + slack) return {lambda, below};
+    (total < target ? low : high) = lambda;
+    double next = total == 0 ? 100.0 * lambda : 0.0;
+    if (total > 0) {
+      const double log_lambda = std::log(lambda), log_count = std::log(static_cast<double>(total));
+      double power = 0.5;
+      if (previous && previous->second != log_count) {
+        power = std::clamp((log_count - previous->second) / (log_lambda - previous->first), 0.25, 4.0);
+      }
+      previous = {log_lambda, log_count};
+      const double aim = static_cast<double>(target) + 0.5 * static_cast<double>(slack);
+      next = lambda * std::pow(aim / static_cast<double>(total), 1.0 / power);
+    }
+    if (!(next > low && next < high)) next = std::isinf(high) ? 100.0 * low : std::sqrt(low * high);
+    lambda = next;
+  }
+  throw NumericalError(log::cat("mirror split: no frequency limit below which the classes have ", target,
+                                " to ", target + slack, " modes"));
+}
+
+}  // namespace
+
+MirrorSplitEigensolver::MirrorSplitEigensolver(const SymmetricEigensolver& per_class, MirrorMap mirror,
+                                               bool concurrent)
+    : per_class_(per_class), mirror_(std::move(mirror)), concurrent_(concurrent) {}
+
+EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const Sparse& mass,
+                                                const ModeSelection& selection) const {
+  const Index n = stiffness.rows();
+  validate(mirror_, n, "mirror split");
+  for (const auto& [matrix, what] : {std::pair{&stiffness, "stiffness"}, std::pair{&mass, "mass"}}) {
+    if (const double asymmetry = mirror_asymmetry(*matrix, mirror_); asymmetry > kInvariance) {
+      throw InputError(log::cat(
+          "mirror split: the ", what,
+          " matrix is not invariant under the mirror map (max |RAR - A| / max |A| = ", asymmetry, ")"));
+    }
+  }
+  if (selection.count.has_value() == selection.max_frequency_hz.has_value()) {
+    throw InputError("mode selection: give exactly one of a mode count and a maximum frequency");
+  }
+  if (selection.count && (*selection.count < 1 || *selection.count >= n)) {
+    throw InputError(
+        log::cat("mode selection: ", *selection.count, " modes requested of a model of ", n, " DOFs"));
+  }
+
+  // 1. The class pencils TᵀKT, TᵀMT (eq. 2.6i).
+  std::array<ClassPencil, 2> classes;
+  for (int c = 0; c < 2; ++c) {
+    ClassPencil& p = classes[c];
+    p.basis = class_basis(mirror_, kParities[c]);
+    p.stiffness = p.basis.transpose() * stiffness * p.basis;
+    p.mass = p.basis.transpose() * mass * p.basis;
+  }
+  log::info("mirror split: ", classes[0].basis.cols(), " even and ", classes[1].basis.cols(), " odd DOFs");
+
+  // 2. The frequency limit and each class's count below it.
+  double lambda_limit = 0.0;
+  std::array<Index, 2> counted{};
+  {
+    ClassCounts counts(classes);
+    if (selection.count) {
+      std::tie(lambda_limit, counted) =
+          limit_for_count(counts, *selection.count, one_norm(stiffness) / one_norm(mass), n);
+    } else {
+      lambda_limit = std::pow(2.0 * std::numbers::pi * *selection.max_frequency_hz, 2);
+      counted = counts.below(lambda_limit);
+    }
+  }
+  if (counted[0] + counted[1] == 0) {
+    throw InputError(log::cat("mode selection: no mode below ", hz(lambda_limit), " Hz"));
+  }
+
+  // 3. Each class's modes below the limit, proven by the per-class solver, then checked against the count.
+  const ModeSelection below{.count = std::nullopt, .max_frequency_hz = hz(lambda_limit)};
+  const std::array<EigenPairs, 2> found =
+      solve_classes(concurrent_, classes[1].basis.cols(), counted[1], [&](int c) {
+        if (counted[c] == 0)
+          return EigenPairs{Eigen::VectorXd(0), Eigen::MatrixXd(classes[c].basis.cols(), 0)};
+        const log::Context context(name(kParities[c]));
+        EigenPairs pairs = per_class_.lowest_modes(classes[c].stiffness, classes[c].mass, below);
+        if (pairs.omega.size() != counted[c]) {
+          throw NumericalError(log::cat("mirror split: ", pairs.omega.size(), " ", name(kParities[c]),
+                                        " modes found below ", hz(lambda_limit), " Hz, the inertia count is ",
+                                        counted[c]));
+        }
+        return pairs;
+      });
+
+  // 4. Merge in ascending ω, φ = T ψ; the classes are M-orthogonal (TᵀMT' = 0 for a mirror-invariant M).
+  const Index m = selection.count.value_or(counted[0] + counted[1]);
+  EigenPairs merged{Eigen::VectorXd(m), Eigen::MatrixXd(n, m)};
+  std::array<Index, 2> next{0, 0};
+  for (Index k = 0; k < m; ++k) {
+    auto omega_of = [&](int c) {
+      return next[c] < found[c].omega.size() ? found[c].omega(next[c])
+                                             : std::numeric_limits<double>::infinity();
+    };
+    const int c = omega_of(0) <= omega_of(1) ? 0 : 1;
+    merged.omega(k) = omega_of(c);
+    merged.shapes.col(k).noalias() = classes[c].basis * found[c].shapes.col(next[c]++);
+  }
+  return merged;
+}
+
+}  // namespace railmodal::modal

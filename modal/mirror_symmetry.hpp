@@ -1,0 +1,42 @@
+// Mirror symmetry of the rail about its vertical mid-plane y = 0 (docs/formulation.md §2.6i). A mesh whose
+// nodes map onto each other under y → −y gives the DOF reflection R, (R q)_i = s_i q_p(i) (s = −1 on the
+// lateral displacements), which commutes with K, M and the bed matrices. The base modes then fall into two
+// classes, even (R φ = φ: vertical and longitudinal motion) and odd (R φ = −φ: lateral and torsional), each
+// the eigenproblem of its own orthonormal basis T: Tᵀ(K + Kw)T ψ = ω² TᵀMT ψ, φ = T ψ.
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <optional>
+#include <string>
+
+namespace railmodal::modal {
+
+struct MirrorMap {
+  Eigen::VectorXi dof;   // p(i): the same component at the mirror-image node; p(p(i)) = i
+  Eigen::VectorXi sign;  // s_i = ±1, s_p(i) = s_i
+
+  Eigen::Index dof_count() const { return dof.size(); }
+};
+
+// The reflection y → −y of 3D nodes (DOF 3 node + component x, y, z), when every node has an image among
+// the nodes within `relative_tolerance` times the largest coordinate; none otherwise.
+std::optional<MirrorMap> mirror_map_of_nodes(const Eigen::Ref<const Eigen::MatrixX3d>& xyz,
+                                             double relative_tolerance);
+
+// InputError naming `source` unless the map has `dof_count` entries, p is an involution on [0, n) and
+// s = ±1 with s_p(i) = s_i.
+void validate(const MirrorMap& mirror, Eigen::Index dof_count, const std::string& source);
+
+// max |R A R − A| / max |A|: zero for a matrix the reflection leaves unchanged, round-off for an assembled
+// one of a mirror-symmetric mesh.
+double mirror_asymmetry(const Eigen::SparseMatrix<double>& a, const MirrorMap& mirror);
+
+enum class Parity { even, odd };
+const char* name(Parity parity);
+
+// Orthonormal basis T (n x n_c, sparse) of one class: (e_i + π s_i e_p(i))/√2 for each pair i < p(i) (π = ±1
+// the parity), and e_i for a DOF on the plane (p(i) = i) whose sign is the parity's.
+Eigen::SparseMatrix<double> class_basis(const MirrorMap& mirror, Parity parity);
+
+}  // namespace railmodal::modal

@@ -1,0 +1,201 @@
+// Mirror symmetry of the rail (docs/formulation.md §2.6i): the mirror map of a mirror-meshed UIC60 rail,
+// the invariance of its assembled matrices, the class bases, and the modes solved by symmetry class against
+// the modes of the whole model (dense solver, the same selection by count and by frequency), each of one
+// parity; bad maps and non-invariant matrices rejected; a class that fails is reported from either process.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "common/error.hpp"
+#include "mesher/profile.hpp"
+#include "mesher/rail_mesh.hpp"
+#include "mesher/section_mesh.hpp"
+#include "modal/eigensolver.hpp"
+#include "modal/mirror_split_eigensolver.hpp"
+#include "modal/mirror_symmetry.hpp"
+#include "modal/solid_assembly.hpp"
+
+namespace railmodal::modal {
+namespace {
+
+namespace rm = railmodal::mesher;
+using Sparse = Eigen::SparseMatrix<double>;
+
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+
+// The cyclic UIC60 rail of rail_modes_test (30-quad section, mirror-meshed by the mesher, four 0.5 m
+// layers: 1896 DOFs) on the reference bed.
+const FeModel& rail() {
+  static const FeModel fe = [] {
+    const rm::Profile profile =
+        rm::load_profile(std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/uic60.toml");
+    rm::SectionMeshOptions options;
+    options.size = 0.07;
+    const rm::RailMesh mesh =
+        rm::extrude(rm::mesh_section(profile, options), Eigen::VectorXd::LinSpaced(5, -1.0, 1.0), true);
+    return assemble_rail(mesh, SolidMaterial{}, WinklerBed{});
+  }();
+  return fe;
+}
+
+// The first DOF of a node off the plane y = 0 (its image another node's DOF).
+Eigen::Index off_plane_dof() {
+  const MirrorMap& mirror = *rail().mirror;
+  Eigen::Index i = 0;
+  while (mirror.dof(i) == i) ++i;
+  return i;
+}
+
+// R q: (R q)_i = s_i q_p(i).
+Eigen::VectorXd reflected(const MirrorMap& mirror, const Eigen::VectorXd& q) {
+  Eigen::VectorXd r(q.size());
+  for (Eigen::Index i = 0; i < q.size(); ++i) r(i) = mirror.sign(i) * q(mirror.dof(i));
+  return r;
+}
+
+// The modes of the rail by class (dense per class, in two processes or one), and of the whole model.
+EigenPairs split_modes(const ModeSelection& selection, bool concurrent) {
+  const DenseEigensolver dense;
+  return MirrorSplitEigensolver(dense, *rail().mirror, concurrent)
+      .lowest_modes(rail().K + rail().Kw, rail().M, selection);
+}
+
+EigenPairs whole_modes(const ModeSelection& selection) {
+  return DenseEigensolver().lowest_modes(rail().K + rail().Kw, rail().M, selection);
+}
+
+// The split and the whole solve are two dense solves of pencils equal to round-off: each λ to ~c ε λ_max
+// absolute (Cholesky of M, tridiagonal QR), c ~ 10; λ_max/λ₁ ≈ 4e9 on this mesh (rail_modes_test).
+void expect_same_modes(const EigenPairs& whole, const EigenPairs& split) {
+  ASSERT_EQ(split.omega.size(), whole.omega.size());
+  const Sparse stiffness = rail().K + rail().Kw;
+  // λ_max estimated by ‖K‖₁/‖M‖₁ with a factor 10 of margin.
+  const double lambda_max = 10 * one_norm(stiffness) / one_norm(rail().M);
+  double worst = 0.0;
+  for (Eigen::Index r = 0; r < whole.omega.size(); ++r) {
+    const double lambda = whole.omega(r) * whole.omega(r);
+    const double allowed = std::max(1e-10, 10 * kEpsilon * lambda_max / (2 * lambda));
+    const double error = std::abs(split.omega(r) / whole.omega(r) - 1.0);
+    worst = std::max(worst, error);
+    EXPECT_LE(error, allowed) << "mode " << r;
+  }
+  std::printf("split vs whole: %ld modes, worst |d omega / omega| %.2e\n", long(whole.omega.size()), worst);
+  // Each split mode is of one parity, R φ = ±φ, to round-off (the shapes are φ = T ψ exactly).
+  int even = 0;
+  for (Eigen::Index r = 0; r < split.omega.size(); ++r) {
+    const Eigen::VectorXd phi = split.shapes.col(r), image = reflected(*rail().mirror, phi);
+    const bool is_even = (image - phi).norm() < (image + phi).norm();
+    even += is_even;
+    EXPECT_LE(std::min((image - phi).norm(), (image + phi).norm()), 1e-12 * phi.norm()) << "mode " << r;
+  }
+  // Both classes present: vertical (even) and lateral (odd) bending among the lowest modes.
+  EXPECT_GT(even, 0);
+  EXPECT_LT(even, split.omega.size());
+  // M-orthonormal across the classes: TᵀMT' = 0 for an invariant M.
+  const Eigen::MatrixXd gram = split.shapes.transpose() * rail().M * split.shapes;
+  EXPECT_LE((gram - Eigen::MatrixXd::Identity(gram.rows(), gram.cols())).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// A per-class solver that fails with an InputError on the pencil of `rows` DOFs (one class) and is the
+// dense solver on the other.
+class FailingOn final : public SymmetricEigensolver {
+ public:
+  explicit FailingOn(Eigen::Index rows) : rows_(rows) {}
+  EigenPairs lowest_modes(const Sparse& stiffness, const Sparse& mass,
+                          const ModeSelection& selection) const override {
+    if (stiffness.rows() == rows_) throw InputError("class of " + std::to_string(rows_) + " DOFs failed");
+    return DenseEigensolver().lowest_modes(stiffness, mass, selection);
+  }
+
+ private:
+  Eigen::Index rows_;
+};
+
+}  // namespace
+
+TEST(MirrorMap, PairsEveryNodeOfTheMirrorMeshedRailWithItsImage) {
+  const FeModel& fe = rail();
+  ASSERT_TRUE(fe.mirror.has_value());
+  const MirrorMap& mirror = *fe.mirror;
+  EXPECT_NO_THROW(validate(mirror, fe.dof_count(), "test"));
+  // The assembled matrices commute with R to round-off: the same element sums, another order.
+  for (const Sparse* matrix : {&fe.K, &fe.M, &fe.Kw, &fe.G, &fe.A, &fe.Cw, &fe.Kcw}) {
+    EXPECT_LE(mirror_asymmetry(*matrix, mirror), 1e-13);
+  }
+  // The class bases are orthonormal, complementary and of their parity.
+  const Sparse even = class_basis(mirror, Parity::even), odd = class_basis(mirror, Parity::odd);
+  EXPECT_EQ(even.cols() + odd.cols(), fe.dof_count());
+  const Eigen::MatrixXd te(even), to(odd);
+  EXPECT_LE((te.transpose() * te - Eigen::MatrixXd::Identity(te.cols(), te.cols())).norm(), 1e-13);
+  EXPECT_LE((to.transpose() * to - Eigen::MatrixXd::Identity(to.cols(), to.cols())).norm(), 1e-13);
+  EXPECT_LE((te.transpose() * to).norm(), 1e-13);
+  for (Eigen::Index c = 0; c < te.cols(); c += 97) {
+    EXPECT_LE((reflected(mirror, te.col(c)) - te.col(c)).norm(), 1e-15);
+  }
+  for (Eigen::Index c = 0; c < to.cols(); c += 97) {
+    EXPECT_LE((reflected(mirror, to.col(c)) + to.col(c)).norm(), 1e-15);
+  }
+}
+
+TEST(MirrorMap, NoneForAnAsymmetricMeshAndBadMapsRejected) {
+  Eigen::MatrixX3d nodes(3, 3);
+  nodes << 0.0, -0.1, 0.0,  //
+      0.0, 0.1, 0.0,        //
+      0.0, 0.0, 0.2;
+  ASSERT_TRUE(mirror_map_of_nodes(nodes, 1e-9).has_value());
+  EXPECT_EQ(mirror_map_of_nodes(nodes, 1e-9)->dof(3), 0);  // node 1's x is node 0's x
+  nodes(1, 1) += 1e-6;                                     // 10 µm off on a 0.2 m mesh: no image
+  EXPECT_FALSE(mirror_map_of_nodes(nodes, 1e-9).has_value());
+
+  MirrorMap broken = *rail().mirror;
+  std::swap(broken.dof(0), broken.dof(1));
+  EXPECT_THROW(validate(broken, rail().dof_count(), "test"), InputError);
+  MirrorMap flipped = *rail().mirror;
+  const Eigen::Index i = off_plane_dof();
+  flipped.sign(i) = -flipped.sign(i);  // its image keeps the other sign
+  EXPECT_THROW(validate(flipped, rail().dof_count(), "test"), InputError);
+}
+
+TEST(MirrorSplit, ClassesGiveTheWholeModelsModesByCountAndByFrequency) {
+  // 120 modes (43 Hz to 31 kHz, rail_modes_test): the count becomes a frequency limit by inertia counts.
+  expect_same_modes(whole_modes({.count = 120, .max_frequency_hz = {}}),
+                    split_modes({.count = 120, .max_frequency_hz = {}}, true));
+  // All modes to 5 kHz, the classes one after the other.
+  expect_same_modes(whole_modes({.count = {}, .max_frequency_hz = 5000.0}),
+                    split_modes({.count = {}, .max_frequency_hz = 5000.0}, false));
+}
+
+TEST(MirrorSplit, RejectsAMatrixTheMirrorChanges) {
+  Sparse stiffness = rail().K + rail().Kw;
+  const Eigen::Index i = off_plane_dof();
+  stiffness.coeffRef(i, i) *= 1.0 + 1e-9;  // one node stiffer than its image
+  const DenseEigensolver dense;
+  EXPECT_THROW(MirrorSplitEigensolver(dense, *rail().mirror, false)
+                   .lowest_modes(stiffness, rail().M, {.count = 10, .max_frequency_hz = {}}),
+               InputError);
+}
+
+TEST(MirrorSplit, AClassThatFailsIsReportedFromEitherProcess) {
+  // The even class is solved in this process, the odd one in the child: each failure comes out as the
+  // error it was (type and message), the other class's process waited for.
+  const Eigen::Index sizes[] = {class_basis(*rail().mirror, Parity::even).cols(),
+                                class_basis(*rail().mirror, Parity::odd).cols()};
+  for (const Eigen::Index failing : sizes) {
+    for (const bool concurrent : {true, false}) {
+      const FailingOn solver(failing);
+      try {
+        MirrorSplitEigensolver(solver, *rail().mirror, concurrent)
+            .lowest_modes(rail().K + rail().Kw, rail().M, {.count = 40, .max_frequency_hz = {}});
+        ADD_FAILURE() << "no error";
+      } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "class of " + std::to_string(failing) + " DOFs failed");
+      }
+    }
+  }
+}
+
+}  // namespace railmodal::modal
