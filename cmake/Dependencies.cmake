@@ -37,6 +37,10 @@ railmodal_require(CLI11_FOUND "CLI11" libcli11-dev)
 find_package(tomlplusplus QUIET)
 railmodal_require(tomlplusplus_FOUND "toml++" libtomlplusplus-dev)
 
+# zlib: write_compressed deflates the chunks of the mode shapes itself, on every core (HDF5's deflate filter).
+find_package(ZLIB QUIET)
+railmodal_require(ZLIB_FOUND "zlib" zlib1g-dev)
+
 find_package(OpenSSL QUIET)
 railmodal_require(OpenSSL_FOUND "OpenSSL (SHA-256 of artifact inputs)" libssl-dev)
 

@@ -9,4 +9,4 @@ add_library(railmodal_common
 target_include_directories(railmodal_common PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(railmodal_common
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE hdf5::hdf5 OpenSSL::Crypto)
+  PRIVATE hdf5::hdf5 OpenSSL::Crypto ZLIB::ZLIB OpenMP::OpenMP_CXX)

@@ -6,7 +6,9 @@
 #include <fcntl.h>
 #include <openssl/evp.h>
 #include <unistd.h>
+#include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -137,6 +139,10 @@ void move_into_place(const std::filesystem::path& temporary, const std::filesyst
                              system_error_text());
 }
 
+// zlib level of write_compressed: level 4 shrank the paper rail's mode shapes to 48.1 %, level 1 to 48.8 %
+// in 64 % of the time.
+constexpr int kDeflateLevel = 1;
+
 // Chunks for write_compressed: at most 32 columns (mode truncation reads the
 // leading columns, see read_columns) and whole row blocks up to 1 MiB (the
 // default HDF5 chunk cache), so a chunk is read and inflated once.
@@ -196,27 +202,38 @@ struct ArtifactWriter::Impl {
     });
   }
 
-  // Creates dataset `name` with dimensions `dims` ({} = scalar), writes
-  // `data` (row-major, in `memory_type`) and its units.
-  void write_array(const std::string& name, hid_t file_type, hid_t memory_type,
-                   const std::vector<hsize_t>& dims, const void* data, const std::string& units,
-                   hid_t creation = H5P_DEFAULT) {
+  // Creates dataset `name` with dimensions `dims` ({} = scalar) and its units; the caller writes it.
+  Handle create_dataset(const std::string& name, hid_t file_type, const std::vector<hsize_t>& dims,
+                        const std::string& units, hid_t creation = H5P_DEFAULT) {
     require_open();
     if (h5::exists(file.get(), name))
       throw std::logic_error(context(name) + ": a dataset or group of that name was already written");
+    Handle dataset;
     with_context(context(name), [&] {
       Handle space = dims.empty()
                          ? h5::checked(H5Screate(H5S_SCALAR), H5Sclose, "dataspace")
                          : h5::checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
                                        H5Sclose, "dataspace");
       Handle links = h5::intermediate_groups();
-      Handle dataset = h5::checked(
+      dataset = h5::checked(
           H5Dcreate2(file.get(), name.c_str(), file_type, space.get(), links.get(), creation, H5P_DEFAULT),
           H5Dclose, "create");
-      if (H5Sget_simple_extent_npoints(space.get()) > 0)
-        h5::check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write");
       h5::write_string_attribute(dataset.get(), "units", units);
     });
+    return dataset;
+  }
+
+  // Creates dataset `name` with dimensions `dims` ({} = scalar), writes
+  // `data` (row-major, in `memory_type`) and its units.
+  void write_array(const std::string& name, hid_t file_type, hid_t memory_type,
+                   const std::vector<hsize_t>& dims, const void* data, const std::string& units) {
+    const Handle dataset = create_dataset(name, file_type, dims, units);
+    const bool empty = std::any_of(dims.begin(), dims.end(), [](hsize_t d) { return d == 0; });
+    if (!empty) {
+      with_context(context(name), [&] {
+        h5::check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write");
+      });
+    }
   }
 
   void create_group(const std::string& name, const std::string& units) {
@@ -327,11 +344,45 @@ void ArtifactWriter::write_compressed(const std::string& name, const Eigen::Matr
   with_context(impl_->context(name), [&] {
     h5::check(H5Pset_chunk(creation.get(), 2, chunk.data()), "chunking");
     h5::check(H5Pset_shuffle(creation.get()), "shuffle filter");  // byte planes of doubles deflate better
-    h5::check(H5Pset_deflate(creation.get(), 4), "deflate filter");
+    h5::check(H5Pset_deflate(creation.get(), kDeflateLevel), "deflate filter");
   });
-  const RowMajorMatrix row_major = value;
-  impl_->write_array(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {rows, cols}, row_major.data(), units,
-                     creation.get());
+  const Handle dataset = impl_->create_dataset(name, H5T_IEEE_F64LE, {rows, cols}, units, creation.get());
+  // The chunks filtered on every core as the declared pipeline would (shuffle, then zlib's compress2, as
+  // HDF5's deflate filter calls it), so any reader inflates them; written raw one at a time (HDF5 is not
+  // thread-safe). The library's own pipeline is serial: 76 s for the paper rail's 2000 modes.
+  const hsize_t row_chunks = (rows + chunk[0] - 1) / chunk[0], col_chunks = (cols + chunk[1] - 1) / chunk[1];
+  const std::size_t elements = chunk[0] * chunk[1], bytes = elements * sizeof(double);
+  std::string failure;
+#pragma omp parallel
+  {
+    std::vector<double> block(elements);
+    std::vector<unsigned char> shuffled(bytes), packed(compressBound(bytes));
+#pragma omp for schedule(dynamic)
+    for (hsize_t k = 0; k < row_chunks * col_chunks; ++k) {
+      const hsize_t offset[2] = {(k / col_chunks) * chunk[0], (k % col_chunks) * chunk[1]};
+      // Row-major, the edge chunks padded with zeros to the full chunk (HDF5 stores them whole).
+      for (hsize_t i = 0; i < chunk[0]; ++i) {
+        for (hsize_t j = 0; j < chunk[1]; ++j) {
+          const hsize_t r = offset[0] + i, c = offset[1] + j;
+          block[i * chunk[1] + j] = r < rows && c < cols ? value(r, c) : 0.0;
+        }
+      }
+      const auto* raw = reinterpret_cast<const unsigned char*>(block.data());
+      for (std::size_t e = 0; e < elements; ++e) {
+        for (std::size_t b = 0; b < sizeof(double); ++b)
+          shuffled[b * elements + e] = raw[e * sizeof(double) + b];
+      }
+      uLongf size = packed.size();
+      const int zlib = compress2(packed.data(), &size, shuffled.data(), bytes, kDeflateLevel);
+#pragma omp critical(railmodal_hdf5)
+      {
+        if (zlib != Z_OK && failure.empty()) failure = "deflate failed (zlib " + std::to_string(zlib) + ")";
+        if (failure.empty() && H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, offset, size, packed.data()) < 0)
+          failure = "chunk write failed";
+      }
+    }
+  }
+  if (!failure.empty()) throw std::runtime_error(impl_->context(name) + ": " + failure);
 }
 
 void ArtifactWriter::set_attribute(const std::string& object, const std::string& key,

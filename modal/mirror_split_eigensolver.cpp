@@ -88,8 +88,10 @@ class SharedPairs {
                 Eigen::Map<const Eigen::MatrixXd>(data() + columns_, rows_, columns_)};
       case Failure::input:
         throw InputError(message);
-      default:
+      case Failure::numerical:
         throw NumericalError(message);
+      default:
+        throw NumericalError("mirror split: the odd class's process ended without a result");
     }
   }
 
