@@ -139,8 +139,8 @@ void move_into_place(const std::filesystem::path& temporary, const std::filesyst
                              system_error_text());
 }
 
-// zlib level of write_compressed: level 4 shrank the paper rail's mode shapes to 48.1 %, level 1 to 48.8 %
-// in 64 % of the time.
+// zlib level of write_compressed: on the paper rail's first 256 mode shapes level 4 gave 48.1 % of the raw
+// size, level 1 48.8 % in 64 % of the time.
 constexpr int kDeflateLevel = 1;
 
 // Chunks for write_compressed: at most 32 columns (mode truncation reads the
