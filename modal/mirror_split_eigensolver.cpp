@@ -179,18 +179,25 @@ class ClassCounts {
 
 // A limit λ* with target ≤ N(λ*) ≤ target + target/50 + 8, N the count of both classes (eq. 2.6i): secant
 // steps on log N against log λ inside the bracket found so far, from λ₀ = λ_scale · target/n, the first
-// step with N ∝ λ^(1/2), the count of a waveguide's branches (a rail's; a solid's grows as λ^(3/2)).
+// step with N ∝ λ^(1/2), the count of a waveguide's branches (a rail's; a solid's grows as λ^(3/2)). Where
+// a cluster makes N jump past the window, the bracket closes on it and its top is taken (more modes).
 std::pair<double, std::array<Index, 2>> limit_for_count(ClassCounts& counts, Index target,
                                                         double lambda_scale, Index dof_count) {
   const Index slack = target / 50 + 8;
   double lambda = lambda_scale * static_cast<double>(target) / static_cast<double>(dof_count);
   double low = 0.0, high = std::numeric_limits<double>::infinity();
+  std::array<Index, 2> high_counts{};
   std::optional<std::pair<double, double>> previous;  // (log λ, log N)
-  for (int step = 0; step < 60; ++step) {
+  for (int step = 0; step < 200; ++step) {
     const std::array<Index, 2> below = counts.below(lambda);
     const Index total = below[0] + below[1];
     if (total >= target && total <= target + slack) return {lambda, below};
-    (total < target ? low : high) = lambda;
+    if (total < target) {
+      low = lambda;
+    } else {
+      high = lambda, high_counts = below;
+    }
+    if (std::isfinite(high) && high - low <= 1e-12 * high) return {high, high_counts};
     double next = total == 0 ? 100.0 * lambda : 0.0;
     if (total > 0) {
       const double log_lambda = std::log(lambda), log_count = std::log(static_cast<double>(total));

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "common/error.hpp"
 #include "mesher/profile.hpp"
@@ -167,6 +168,32 @@ TEST(MirrorSplit, ClassesGiveTheWholeModelsModesByCountAndByFrequency) {
   // All modes to 5 kHz, the classes one after the other.
   expect_same_modes(whole_modes({.count = {}, .max_frequency_hz = 5000.0}),
                     split_modes({.count = {}, .max_frequency_hz = 5000.0}, false));
+}
+
+TEST(MirrorSplit, ACountInsideAClusterTakesTheWholeCluster) {
+  // 100 mirror pairs of DOFs (p(2i) = 2i + 1, s = +1) with K = diag(k), M = I: each k_i once in each class.
+  // 30 pairs at k = 50 between 40 distinct values below and 30 above: the count jumps from 80 to 140 at 50,
+  // past the window [82, 82 + 82/50 + 8] a count of 82 modes asks for; the limit closes on the cluster.
+  const Eigen::Index pairs = 100;
+  std::vector<double> k;
+  for (int i = 1; i <= 40; ++i) k.push_back(i);
+  for (int i = 0; i < 30; ++i) k.push_back(50.0);
+  for (int i = 60; i < 90; ++i) k.push_back(i);
+  Sparse stiffness(2 * pairs, 2 * pairs), mass(2 * pairs, 2 * pairs);
+  MirrorMap mirror{Eigen::VectorXi(2 * pairs), Eigen::VectorXi::Ones(2 * pairs)};
+  for (Eigen::Index i = 0; i < pairs; ++i) {
+    for (int side = 0; side < 2; ++side) {
+      stiffness.insert(2 * i + side, 2 * i + side) = k[i];
+      mass.insert(2 * i + side, 2 * i + side) = 1.0;
+      mirror.dof(2 * i + side) = static_cast<int>(2 * i + 1 - side);
+    }
+  }
+  const DenseEigensolver dense;
+  const EigenPairs split = MirrorSplitEigensolver(dense, mirror, false)
+                               .lowest_modes(stiffness, mass, {.count = 82, .max_frequency_hz = {}});
+  ASSERT_EQ(split.omega.size(), 82);
+  EXPECT_NEAR(split.omega(79) * split.omega(79), 40.0, 1e-12);
+  EXPECT_NEAR(split.omega(81) * split.omega(81), 50.0, 1e-12);
 }
 
 TEST(MirrorSplit, RejectsAMatrixTheMirrorChanges) {
