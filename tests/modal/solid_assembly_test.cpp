@@ -395,6 +395,10 @@ TEST(SolidAssembly, AssembleToolDispatchesOnTheRailMeshSchema) {
   const rmod::FeModel direct = rmod::assemble_rail(rail, material, bed);
   EXPECT_EQ((fe.K - direct.K).norm(), 0.0);
   EXPECT_EQ((fe.Kw - direct.Kw).norm(), 0.0);
+  // The mirror-meshed UIC60 section: the mirror map is written and read back (docs/artifacts.md).
+  ASSERT_TRUE(fe.mirror.has_value() && direct.mirror.has_value());
+  EXPECT_EQ(fe.mirror->dof, direct.mirror->dof);
+  EXPECT_EQ(fe.mirror->sign, direct.mirror->sign);
   const railmodal::io::ArtifactReader reader(fe_path, rmod::kFeSchema, rmod::kFeSchemaVersion,
                                              rmod::kFeSchemaVersion);
   EXPECT_EQ(reader.numeric_attribute("", "poisson").value_or(0), 0.28);
