@@ -143,6 +143,41 @@ void move_into_place(const std::filesystem::path& temporary, const std::filesyst
 // size, level 1 48.8 % in 64 % of the time.
 constexpr int kDeflateLevel = 1;
 
+// One chunk of a matrix as HDF5's shuffle and deflate filters store it, in buffers reused for every chunk
+// a thread filters.
+struct DeflatedChunk {
+  std::vector<hsize_t> dims;
+  std::vector<double> block;
+  std::vector<unsigned char> shuffled, packed;
+  uLongf size = 0;  // of the deflated bytes in `packed`
+
+  explicit DeflatedChunk(const std::vector<hsize_t>& chunk)
+      : dims(chunk),
+        block(chunk[0] * chunk[1]),
+        shuffled(block.size() * sizeof(double)),
+        packed(compressBound(shuffled.size())) {}
+
+  // The chunk at `offset` row-major, an edge chunk padded with zeros to the full chunk (HDF5 stores it
+  // whole); its bytes by byte plane (shuffle), then zlib's compress2 (as the deflate filter calls it).
+  // Returns zlib's status.
+  int fill(const Eigen::MatrixXd& value, const hsize_t offset[2]) {
+    for (hsize_t i = 0; i < dims[0]; ++i) {
+      for (hsize_t j = 0; j < dims[1]; ++j) {
+        const hsize_t r = offset[0] + i, c = offset[1] + j;
+        const bool inside = r < static_cast<hsize_t>(value.rows()) && c < static_cast<hsize_t>(value.cols());
+        block[i * dims[1] + j] = inside ? value(r, c) : 0.0;
+      }
+    }
+    const auto* raw = reinterpret_cast<const unsigned char*>(block.data());
+    for (std::size_t e = 0; e < block.size(); ++e) {
+      for (std::size_t b = 0; b < sizeof(double); ++b)
+        shuffled[b * block.size() + e] = raw[e * sizeof(double) + b];
+    }
+    size = packed.size();
+    return compress2(packed.data(), &size, shuffled.data(), shuffled.size(), kDeflateLevel);
+  }
+};
+
 // Chunks for write_compressed: at most 32 columns (mode truncation reads the
 // leading columns, see read_columns) and whole row blocks up to 1 MiB (the
 // default HDF5 chunk cache), so a chunk is read and inflated once.
@@ -347,37 +382,23 @@ void ArtifactWriter::write_compressed(const std::string& name, const Eigen::Matr
     h5::check(H5Pset_deflate(creation.get(), kDeflateLevel), "deflate filter");
   });
   const Handle dataset = impl_->create_dataset(name, H5T_IEEE_F64LE, {rows, cols}, units, creation.get());
-  // The chunks filtered on every core as the declared pipeline would (shuffle, then zlib's compress2, as
-  // HDF5's deflate filter calls it), so any reader inflates them; written raw one at a time (HDF5 is not
-  // thread-safe). The library's own pipeline is serial: 76 s for the paper rail's 2000 modes.
+  // The chunks filtered on every core as the declared pipeline would, so any reader inflates them; written
+  // raw one at a time (HDF5 is not thread-safe). The library's own pipeline is serial: 76 s for the paper
+  // rail's 2000 modes.
   const hsize_t row_chunks = (rows + chunk[0] - 1) / chunk[0], col_chunks = (cols + chunk[1] - 1) / chunk[1];
-  const std::size_t elements = chunk[0] * chunk[1], bytes = elements * sizeof(double);
   std::string failure;
 #pragma omp parallel
   {
-    std::vector<double> block(elements);
-    std::vector<unsigned char> shuffled(bytes), packed(compressBound(bytes));
+    DeflatedChunk deflated(chunk);
 #pragma omp for schedule(dynamic)
     for (hsize_t k = 0; k < row_chunks * col_chunks; ++k) {
       const hsize_t offset[2] = {(k / col_chunks) * chunk[0], (k % col_chunks) * chunk[1]};
-      // Row-major, the edge chunks padded with zeros to the full chunk (HDF5 stores them whole).
-      for (hsize_t i = 0; i < chunk[0]; ++i) {
-        for (hsize_t j = 0; j < chunk[1]; ++j) {
-          const hsize_t r = offset[0] + i, c = offset[1] + j;
-          block[i * chunk[1] + j] = r < rows && c < cols ? value(r, c) : 0.0;
-        }
-      }
-      const auto* raw = reinterpret_cast<const unsigned char*>(block.data());
-      for (std::size_t e = 0; e < elements; ++e) {
-        for (std::size_t b = 0; b < sizeof(double); ++b)
-          shuffled[b * elements + e] = raw[e * sizeof(double) + b];
-      }
-      uLongf size = packed.size();
-      const int zlib = compress2(packed.data(), &size, shuffled.data(), bytes, kDeflateLevel);
+      const int zlib = deflated.fill(value, offset);
 #pragma omp critical(railmodal_hdf5)
       {
         if (zlib != Z_OK && failure.empty()) failure = "deflate failed (zlib " + std::to_string(zlib) + ")";
-        if (failure.empty() && H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, offset, size, packed.data()) < 0)
+        if (failure.empty() &&
+            H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, offset, deflated.size, deflated.packed.data()) < 0)
           failure = "chunk write failed";
       }
     }

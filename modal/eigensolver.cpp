@@ -13,6 +13,19 @@
 
 namespace railmodal::modal {
 
+void validate(const ModeSelection& selection, Eigen::Index max_count, Eigen::Index dof_count) {
+  if (selection.count.has_value() == selection.max_frequency_hz.has_value()) {
+    throw InputError("mode selection: give exactly one of a mode count and a maximum frequency");
+  }
+  if (selection.count && (*selection.count < 1 || *selection.count > max_count)) {
+    throw InputError(log::cat("mode selection: ", *selection.count, " modes requested, at most ", max_count,
+                              " of a model of ", dof_count, " DOFs"));
+  }
+  if (selection.max_frequency_hz && !(*selection.max_frequency_hz > 0.0)) {
+    throw InputError("mode selection: the maximum frequency must be positive");
+  }
+}
+
 double one_norm(const Eigen::SparseMatrix<double>& a) {
   double norm = 0.0;
   for (Eigen::Index j = 0; j < a.outerSize(); ++j) {
@@ -100,18 +113,9 @@ Eigen::MatrixXd project_chunked(const Sparse& a, const Eigen::MatrixXd& phi) {
 }
 
 Eigen::Index selected_count(const Eigen::VectorXd& omega, const ModeSelection& selection) {
-  if (selection.count.has_value() == selection.max_frequency_hz.has_value()) {
-    throw InputError("mode selection: give exactly one of a mode count and a maximum frequency");
-  }
-  if (selection.count) {
-    if (*selection.count < 1 || *selection.count > omega.size()) {
-      throw InputError("mode selection: " + std::to_string(*selection.count) +
-                       " modes requested, the model has " + std::to_string(omega.size()) + " DOFs");
-    }
-    return *selection.count;
-  }
+  validate(selection, omega.size(), omega.size());
+  if (selection.count) return *selection.count;
   const double f_max = *selection.max_frequency_hz;
-  if (!(f_max > 0.0)) throw InputError("mode selection: the maximum frequency must be positive");
   const Eigen::Index count = (omega.array() <= 2.0 * std::numbers::pi * f_max).count();
   if (count == 0) {
     throw InputError(log::cat("mode selection: no mode below ", f_max, " Hz (the lowest is at ",
@@ -209,21 +213,23 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
     const RowMajorMatrix &k_phi = chunk.a_phi, &m_phi = mass_chunk.a_phi;
     // Squared norms of the chunk's columns, row by row (contiguous in the row-major chunks).
     const Eigen::ArrayXd lambda = modes.omega.segment(begin, width).array().square();
-    Eigen::ArrayXd residual = Eigen::ArrayXd::Zero(width), response = residual, floor = residual,
+    Eigen::ArrayXd residual = Eigen::ArrayXd::Zero(width), response = residual, magnitude_response = residual,
                    norm = residual;
     for (Eigen::Index i = 0; i < k_phi.rows(); ++i) {
       residual += (k_phi.row(i).array().transpose() - lambda * m_phi.row(i).array().transpose()).square();
       response += k_phi.row(i).array().transpose().square();
-      floor += magnitude.a_phi.row(i).array().transpose().square();
+      magnitude_response += magnitude.a_phi.row(i).array().transpose().square();
       norm += chunk.phi.row(i).array().transpose().square();
     }
-    residual = residual.sqrt(), response = response.sqrt(), floor = floor.sqrt(), norm = norm.sqrt();
+    residual = residual.sqrt(), response = response.sqrt(), norm = norm.sqrt();
+    magnitude_response = magnitude_response.sqrt();
     for (Eigen::Index j = 0; j < width; ++j) {
       quality.backward_error(begin + j) = residual(j) / ((k_norm + lambda(j) * m_norm) * norm(j));
       quality.relative_residual(begin + j) =
           response(j) > 0.0 ? residual(j) / response(j) : (residual(j) > 0.0 ? inf : 0.0);
       quality.round_off_floor(begin + j) =
-          response(j) > 0.0 ? std::numeric_limits<double>::epsilon() * floor(j) / response(j) : inf;
+          response(j) > 0.0 ? std::numeric_limits<double>::epsilon() * magnitude_response(j) / response(j)
+                            : inf;
     }
     // ΦᵀMΦ − I on the chunk's columns (OpenBLAS GEMM), above the diagonal only when M is symmetric.
     const Eigen::Index rows = m_symmetry == Symmetry::general ? m : begin + width;
@@ -241,9 +247,9 @@ void require_accurate(const ModeQuality& quality) {
   // Far above the n ε of a backward-stable solve, far below an error that would show in a response.
   constexpr double kTolerance = 1e-8;
   // ρ of an exact eigenvector in double precision is up to its floor; a solver adds its own rounding: the
-  // dense solver (Cholesky of M, QR) reaches 15 floors on the lowest mode of the test rail, ARPACK's 2000
-  // modes of the paper rail ρ ≤ 1.2e-8 (mode 3, floor 2.6e-8), while the unconverged block Lanczos modes sit
-  // at 1e3-1e5 floors (2.9e-6 at mode 400; docs/validation.md).
+  // dense solver (Cholesky of M, QR) reaches 15 floors on the lowest mode of the test rail, ARPACK's and the
+  // block Lanczos's 30, while the block Lanczos before its start-block fix left 830 floors there and 1e3-1e5
+  // on the paper rail (2.9e-6 at mode 400; docs/validation.md).
   constexpr double kFloors = 100.0;
   if (quality.max_backward_error > kTolerance) {
     Eigen::Index worst = 0;

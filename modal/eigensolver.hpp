@@ -17,6 +17,10 @@ struct ModeSelection {
   std::optional<double> max_frequency_hz;
 };
 
+// InputError unless exactly one of the two is given, a count lies in [1, max_count] (what the solver can
+// return of the model's DOFs) and a maximum frequency is positive.
+void validate(const ModeSelection& selection, Eigen::Index max_count, Eigen::Index dof_count);
+
 // M-normalised (ΦᵀMΦ = I), ascending ω.
 struct EigenPairs {
   Eigen::VectorXd omega;   // rad/s

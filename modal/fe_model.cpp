@@ -104,8 +104,12 @@ void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer) {
   writer.set_attribute("", "n_dofs", static_cast<long long>(fe.dof_count()));
 }
 
+io::ArtifactReader open_fe_artifact(const std::filesystem::path& path) {
+  return io::ArtifactReader(path, kFeSchema, kFeOldestReadableVersion, kFeSchemaVersion);
+}
+
 FeModel read_fe_model(const std::filesystem::path& path) {
-  const io::ArtifactReader reader(path, kFeSchema, kFeOldestReadableVersion, kFeSchemaVersion);
+  const io::ArtifactReader reader = open_fe_artifact(path);
   FeModel fe;
   fe.model = reader.string_attribute("", "model").value_or(kBeamModel);
   fe.M = reader.read_sparse("matrices/M");
@@ -136,7 +140,7 @@ FeModel read_fe_model(const std::filesystem::path& path) {
 }
 
 BeamProperties read_beam_properties(const std::filesystem::path& fe_path) {
-  const io::ArtifactReader reader(fe_path, kFeSchema, kFeOldestReadableVersion, kFeSchemaVersion);
+  const io::ArtifactReader reader = open_fe_artifact(fe_path);
   const auto model = reader.string_attribute("", "model");
   if (model != kBeamModel) {
     throw InputError("file '" + fe_path.string() + "': root attribute 'model' is '" +

@@ -13,13 +13,10 @@
 #include <optional>
 #include <string>
 
+#include "common/artifact.hpp"
 #include "mesher/beam_mesh.hpp"
 #include "modal/beam_element.hpp"
 #include "modal/mirror_symmetry.hpp"
-
-namespace railmodal::io {
-class ArtifactWriter;
-}
 
 namespace railmodal::modal {
 
@@ -56,6 +53,8 @@ Eigen::MatrixXd unit_columns(Eigen::Index dof_count, const Eigen::VectorXi& dofs
 
 // Writes every dataset and the `model`, `n_dofs` root attributes of railmodal.fe.
 void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer);
+// A railmodal.fe artifact opened for reading, of any version this build reads; errors name the file.
+io::ArtifactReader open_fe_artifact(const std::filesystem::path& path);
 // Reads and validates railmodal.fe (square matrices of one size, DOF indices in range).
 FeModel read_fe_model(const std::filesystem::path& path);
 // E, I, ρA, k, c of a 1D-beam FE artifact, from its `parameters` attribute.

@@ -233,13 +233,7 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
           " matrix is not invariant under the mirror map (max |RAR - A| / max |A| = ", asymmetry, ")"));
     }
   }
-  if (selection.count.has_value() == selection.max_frequency_hz.has_value()) {
-    throw InputError("mode selection: give exactly one of a mode count and a maximum frequency");
-  }
-  if (selection.count && (*selection.count < 1 || *selection.count >= n)) {
-    throw InputError(
-        log::cat("mode selection: ", *selection.count, " modes requested of a model of ", n, " DOFs"));
-  }
+  validate(selection, n - 1, n);
 
   // 1. The class pencils TᵀKT, TᵀMT (eq. 2.6i).
   std::array<ClassPencil, 2> classes;

@@ -137,7 +137,7 @@ bool require_modes_on_mesh(const std::filesystem::path& modes_path, const std::f
     const std::filesystem::path recorded = input.path;
     for (const std::filesystem::path& fe_path : {recorded, modes_path.parent_path() / recorded.filename()}) {
       if (!std::filesystem::is_regular_file(fe_path) || io::sha256_of_file(fe_path) != input.sha256) continue;
-      const io::ArtifactReader fe(fe_path, kFeSchema, kFeOldestReadableVersion, kFeSchemaVersion);
+      const io::ArtifactReader fe = open_fe_artifact(fe_path);
       for (const io::InputRecord& fe_input : fe.header().inputs)
         if (fe_input.sha256 == mesh_sha256) return true;
       throw InputError("file " + quoted(modes_path) + ": its FE artifact " + quoted(fe_path) +

@@ -214,17 +214,7 @@ void validate(const Sparse& stiffness, const Sparse& mass, const ModeSelection& 
   }
   require_symmetric(stiffness, "slicing eigensolver", "stiffness");
   require_symmetric(mass, "slicing eigensolver", "mass");
-  if (selection.count.has_value() == selection.max_frequency_hz.has_value()) {
-    throw InputError("mode selection: give exactly one of a mode count and a maximum frequency");
-  }
-  if (selection.count && (*selection.count < 1 || *selection.count >= stiffness.rows())) {
-    throw InputError(log::cat("mode selection: ", *selection.count,
-                              " modes requested, the slicing solver gives ", "at most ", stiffness.rows() - 1,
-                              " of ", stiffness.rows(), " DOFs"));
-  }
-  if (selection.max_frequency_hz && !(*selection.max_frequency_hz > 0.0)) {
-    throw InputError("mode selection: the maximum frequency must be positive");
-  }
+  validate(selection, stiffness.rows() - 1, stiffness.rows());  // shift-invert: at most n − 1 pairs
 }
 
 }  // namespace
