@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.hpp"
@@ -189,19 +190,51 @@ Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi) {
   return project_chunked(restricted, phi(dofs, Eigen::all));
 }
 
+namespace {
+
+// M R̂ for an M-orthonormal basis R̂ of the span of the rigid-body fields R (eq. 2.7c): R̂ = R V D^(−1/2)
+// from the eigen-decomposition RᵀMR = V D Vᵀ, directions with d ≤ 1e-12 d_max dropped (fields dependent
+// on a degenerate mesh). n x 0 without fields.
+Eigen::MatrixXd mass_times_rigid_basis(const Sparse& mass, const Eigen::MatrixXd& fields) {
+  if (fields.cols() == 0) return Eigen::MatrixXd(mass.rows(), 0);
+  const Eigen::MatrixXd mass_fields = symmetric_times(mass, fields);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(fields.transpose() * mass_fields);
+  const Eigen::VectorXd& d = gram.eigenvalues();
+  Eigen::Index kept = 0;
+  Eigen::MatrixXd scale(fields.cols(), fields.cols());
+  for (Eigen::Index j = 0; j < d.size(); ++j) {
+    if (d(j) > 1e-12 * d.maxCoeff()) scale.col(kept++) = gram.eigenvectors().col(j) / std::sqrt(d(j));
+  }
+  return mass_fields * scale.leftCols(kept);
+}
+
+// β = ‖K φ‖ / (‖K‖₁ ‖φ‖) (eq. 2.7b) of the columns of φ.
+Eigen::VectorXd null_backward_errors(const Sparse& stiffness, const Eigen::MatrixXd& phi) {
+  const Eigen::MatrixXd k_phi = symmetric_times(stiffness, phi);
+  return k_phi.colwise().norm().transpose().cwiseQuotient(one_norm(stiffness) *
+                                                          phi.colwise().norm().transpose());
+}
+
+}  // namespace
+
 ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
-                         const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes) {
+                         const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes,
+                         const Eigen::MatrixXd& rigid_fields) {
   const double k_norm = one_norm(stiffness), m_norm = one_norm(mass);
   ModeQuality quality;
+  quality.zero_eigenvalue_limit = kZeroEigenvalue * k_norm / m_norm;
   const Eigen::Index m = modes.omega.size();
   if (m == 0) return quality;
   quality.backward_error.resize(m);
   quality.relative_residual.resize(m);
   quality.round_off_floor.resize(m);
+  quality.zero_backward_error.resize(m);
+  quality.rigid_content.resize(m);
   const Symmetry k_symmetry = symmetry_of(stiffness), m_symmetry = symmetry_of(mass);
   const Sparse k_magnitude = stiffness.cwiseAbs();
   // A rigid-body mode with K φ = 0 exactly: no digits to lose, nothing to compare.
   const double inf = std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd mass_rigid = mass_times_rigid_basis(mass, rigid_fields);  // M R̂ (eq. 2.7c)
   ChunkBuffers chunk, magnitude, mass_chunk;
   for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
     const Eigen::Index width = std::min(kChunk, m - begin);
@@ -214,12 +247,13 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
     // Squared norms of the chunk's columns, row by row (contiguous in the row-major chunks).
     const Eigen::ArrayXd lambda = modes.omega.segment(begin, width).array().square();
     Eigen::ArrayXd residual = Eigen::ArrayXd::Zero(width), response = residual, magnitude_response = residual,
-                   norm = residual;
+                   norm = residual, mass_norm = residual;
     for (Eigen::Index i = 0; i < k_phi.rows(); ++i) {
       residual += (k_phi.row(i).array().transpose() - lambda * m_phi.row(i).array().transpose()).square();
       response += k_phi.row(i).array().transpose().square();
       magnitude_response += magnitude.a_phi.row(i).array().transpose().square();
       norm += chunk.phi.row(i).array().transpose().square();
+      mass_norm += chunk.phi.row(i).array().transpose() * m_phi.row(i).array().transpose();
     }
     residual = residual.sqrt(), response = response.sqrt(), norm = norm.sqrt();
     magnitude_response = magnitude_response.sqrt();
@@ -230,6 +264,15 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
       quality.round_off_floor(begin + j) =
           response(j) > 0.0 ? std::numeric_limits<double>::epsilon() * magnitude_response(j) / response(j)
                             : inf;
+      quality.zero_backward_error(begin + j) = response(j) / (k_norm * norm(j));
+    }
+    // c = ‖R̂ᵀ M φ‖² / φᵀMφ (eq. 2.7c).
+    if (mass_rigid.cols() == 0) {
+      quality.rigid_content.segment(begin, width).setConstant(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      const Eigen::MatrixXd overlap = mass_rigid.transpose() * modes.shapes.middleCols(begin, width);
+      quality.rigid_content.segment(begin, width) =
+          overlap.colwise().squaredNorm().transpose().array() / mass_norm;
     }
     // ΦᵀMΦ − I on the chunk's columns (OpenBLAS GEMM), above the diagonal only when M is symmetric.
     const Eigen::Index rows = m_symmetry == Symmetry::general ? m : begin + width;
@@ -238,10 +281,71 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
     gram.block(begin, 0, width, width).diagonal().array() -= 1.0;
     quality.orthonormality_error = std::max(quality.orthonormality_error, gram.cwiseAbs().maxCoeff());
   }
+  // Zero and rigid-body modes (eq. 2.7d); NaN fails every test.
+  quality.zero = Eigen::VectorXi::Zero(m);
+  quality.rigid = Eigen::VectorXi::Zero(m);
   quality.max_backward_error = quality.backward_error.maxCoeff();
-  quality.max_relative_residual = quality.relative_residual.maxCoeff();
+  for (Eigen::Index r = 0; r < m; ++r) {
+    quality.zero(r) = modes.omega(r) * modes.omega(r) <= quality.zero_eigenvalue_limit &&
+                      quality.zero_backward_error(r) <= kZeroBackwardError;
+    quality.rigid(r) = quality.zero(r) && 1.0 - quality.rigid_content(r) <= kRigidContentDefect;
+    const double rho = quality.relative_residual(r);  // a NaN kept
+    if (!quality.rigid(r) && (std::isnan(rho) || rho > quality.max_relative_residual)) {
+      quality.max_relative_residual = rho;
+    }
+  }
+  quality.rigid_count = quality.rigid.sum();
   return quality;
 }
+
+bool separate_rigid_modes(const Sparse& stiffness, const Sparse& mass, const Eigen::MatrixXd& rigid_fields,
+                          EigenPairs& modes) {
+  // The zero-frequency modes of eq. 2.7d: ω² ≤ λ₀, then β ≤ β₀ of those few.
+  const double lambda_zero = kZeroEigenvalue * one_norm(stiffness) / one_norm(mass);
+  std::vector<Eigen::Index> low;
+  for (Eigen::Index r = 0; r < modes.omega.size(); ++r) {
+    if (modes.omega(r) * modes.omega(r) <= lambda_zero) low.push_back(r);
+  }
+  if (low.empty() || rigid_fields.cols() == 0) return false;
+  const Eigen::VectorXd beta = null_backward_errors(stiffness, modes.shapes(Eigen::all, low));
+  std::vector<Eigen::Index> zero;
+  for (size_t k = 0; k < low.size(); ++k) {
+    if (beta(static_cast<Eigen::Index>(k)) <= kZeroBackwardError) zero.push_back(low[k]);
+  }
+  if (zero.empty()) return false;
+  const Eigen::MatrixXd phi = modes.shapes(Eigen::all, zero);
+  const Eigen::MatrixXd overlap = phi.transpose() * mass_times_rigid_basis(mass, rigid_fields);  // Φ_Zᵀ M R̂
+  const Eigen::ArrayXd content = overlap.rowwise().squaredNorm().array();
+  if ((content <= kRigidContentDefect || 1.0 - content <= kRigidContentDefect).all()) return false;
+  // Φ_Z U: the columns of U in descending singular value, the rigid-body motions first.
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(overlap, Eigen::ComputeFullU);
+  const Eigen::MatrixXd rotated = phi * svd.matrixU();
+  const Eigen::MatrixXd k_rotated = symmetric_times(stiffness, rotated);
+  const Eigen::MatrixXd m_rotated = symmetric_times(mass, rotated);
+  std::vector<std::pair<double, Eigen::Index>> rayleigh;
+  for (Eigen::Index j = 0; j < rotated.cols(); ++j) {
+    rayleigh.emplace_back(rotated.col(j).dot(k_rotated.col(j)) / rotated.col(j).dot(m_rotated.col(j)), j);
+  }
+  std::stable_sort(rayleigh.begin(), rayleigh.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t k = 0; k < zero.size(); ++k) {
+    modes.omega(zero[k]) = std::sqrt(std::max(rayleigh[k].first, 0.0));
+    modes.shapes.col(zero[k]) = rotated.col(rayleigh[k].second);
+  }
+  return true;
+}
+
+namespace {
+
+// "a, b, c" of at most eight modes, then "..." (a message names the modes it is about).
+std::string mode_list(const std::vector<Eigen::Index>& modes) {
+  std::string text;
+  for (size_t k = 0; k < std::min<size_t>(modes.size(), 8); ++k)
+    text += log::cat(k > 0 ? ", " : "", modes[k]);
+  return modes.size() > 8 ? text + ", ..." : text;
+}
+
+}  // namespace
 
 void require_accurate(const ModeQuality& quality) {
   // Far above the n ε of a backward-stable solve, far below an error that would show in a response.
@@ -257,7 +361,31 @@ void require_accurate(const ModeQuality& quality) {
     throw NumericalError(log::cat("eigensolver: mode ", worst, " has backward error ",
                                   quality.max_backward_error, " (> 1e-8)"));
   }
+  // Zero-frequency modes that are not rigid-body motions (eq. 2.7d): K φ = 0 to round-off, but φ is not
+  // t + θ × x; their ρ is 0/0 and no accuracy test applies: a model error, reported as such.
+  auto flag = [](const Eigen::VectorXi& flags, Eigen::Index r) { return r < flags.size() && flags(r) != 0; };
+  std::vector<Eigen::Index> loose;
+  double largest_content = 0.0;
+  bool unknown_content = false;
   for (Eigen::Index r = 0; r < quality.relative_residual.size(); ++r) {
+    if (!flag(quality.zero, r) || flag(quality.rigid, r)) continue;
+    loose.push_back(r);
+    unknown_content = unknown_content || std::isnan(quality.rigid_content(r));
+    if (!std::isnan(quality.rigid_content(r)))
+      largest_content = std::max(largest_content, quality.rigid_content(r));
+  }
+  if (!loose.empty()) {
+    throw InputError(log::cat(
+        "eigensolver: ", loose.size(), " zero-frequency mode(s) (", mode_list(loose), ") beside ",
+        quality.rigid_count, " rigid-body modes, ",
+        unknown_content
+            ? "with no rigid-body fields to compare with (the FE model holds no node coordinates: an FE "
+              "artifact older than railmodal.fe version 3; re-run railmodal-assemble)"
+            : log::cat("not rigid-body motions (rigid content <= ", largest_content,
+                       "): a mechanism, or a missing connection or constraint")));
+  }
+  for (Eigen::Index r = 0; r < quality.relative_residual.size(); ++r) {
+    if (flag(quality.rigid, r)) continue;  // ρ is 0/0: eq. 2.7d decides
     const double allowed = std::max(kTolerance, kFloors * quality.round_off_floor(r));
     if (quality.relative_residual(r) > allowed) {
       throw NumericalError(

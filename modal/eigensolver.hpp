@@ -73,20 +73,53 @@ Eigen::MatrixXd project_sparse(const Eigen::SparseMatrix<double>& a, const Eigen
 // η = ‖K φ − ω² M φ‖ / ((‖K‖ + ω² ‖M‖) ‖φ‖) (1-norms of the matrices, 2-norms of the vectors), the
 // relative residual ρ = ‖K φ − ω² M φ‖ / ‖K φ‖ and its round-off floor ε ‖|K| |φ|‖ / ‖K φ‖ (what an
 // exact eigenvector evaluated in double precision gives: ρ of the low modes, λ ≪ ‖K‖/‖M‖, cannot be
-// smaller); and max |ΦᵀMΦ − I|.
+// smaller); and max |ΦᵀMΦ − I|. For a zero-frequency mode, where ρ is 0/0 (K φ and ω² M φ both round-off),
+// the null-vector backward error β = ‖K φ‖ / (‖K‖ ‖φ‖) (eq. 2.7b) and the rigid-body content c, the share
+// of φ's M-norm in the span of the mesh's rigid-body fields (eq. 2.7c), classify it (eq. 2.7d): zero when
+// ω² ≤ λ₀ = 1e-10 ‖K‖₁/‖M‖₁ and β ≤ 1e-10, rigid when zero and c ≥ 1 − 1e-6.
 struct ModeQuality {
-  Eigen::VectorXd backward_error;     // η
-  Eigen::VectorXd relative_residual;  // ρ
-  Eigen::VectorXd round_off_floor;    // of ρ
+  Eigen::VectorXd backward_error;       // η
+  Eigen::VectorXd relative_residual;    // ρ
+  Eigen::VectorXd round_off_floor;      // of ρ
+  Eigen::VectorXd zero_backward_error;  // β (eq. 2.7b)
+  Eigen::VectorXd rigid_content;        // c (eq. 2.7c); NaN without rigid-body fields
+  Eigen::VectorXi zero;                 // 1: a zero-frequency mode (eq. 2.7d)
+  Eigen::VectorXi rigid;                // 1: a rigid-body mode, zero and c ≈ 1 (eq. 2.7d)
+  double zero_eigenvalue_limit = 0.0;   // λ₀ (rad²/s²)
+  Eigen::Index rigid_count = 0;
   double max_backward_error = 0.0;
-  double max_relative_residual = 0.0;
+  double max_relative_residual = 0.0;  // of the modes that are not rigid-body modes
   double orthonormality_error = 0.0;
 };
+
+// The limits of eq. 2.7d: ω² ≤ kZeroEigenvalue ‖K‖₁/‖M‖₁ and β ≤ kZeroBackwardError make a mode a
+// zero-frequency one, 1 − c ≤ kRigidContentDefect a zero mode a rigid-body one (formulation §2.7).
+inline constexpr double kZeroEigenvalue = 1e-10;
+inline constexpr double kZeroBackwardError = 1e-10;
+inline constexpr double kRigidContentDefect = 1e-6;
+
+// `rigid_fields`: the rigid-body fields of the model's nodes (n x k, rigid_body_fields in fe_model.hpp), or
+// none (n x 0: c is NaN and no zero mode can be classified rigid).
 ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
-                         const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes);
+                         const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes,
+                         const Eigen::MatrixXd& rigid_fields = Eigen::MatrixXd());
+
+// A solver returns any M-orthonormal basis of the zero-frequency modes (eq. 2.7d); where they are more
+// than the rigid-body motions (a free body with a mechanism, two unconnected bodies) its modes mix the two
+// kinds and no single one is either. Rotates them, Φ_Z ← Φ_Z U (U orthogonal: ΦᵀMΦ = I and the other modes
+// untouched), onto the principal vectors of their span and the rigid-body fields' span (the SVD
+// Φ_Zᵀ M R̂ = U S Vᵀ, R̂ M-orthonormal), so that each is a rigid-body motion (c = s² ≈ 1) or M-orthogonal
+// to them all (c ≈ 0); their ω from the Rayleigh quotients, ascending. Returns whether it rotated: not when
+// every zero mode's c is already within kRigidContentDefect of 0 or 1 (a single free body: the solver's
+// shapes are kept).
+bool separate_rigid_modes(const Eigen::SparseMatrix<double>& stiffness,
+                          const Eigen::SparseMatrix<double>& mass, const Eigen::MatrixXd& rigid_fields,
+                          EigenPairs& modes);
 
 // NumericalError naming the worst mode when η or the orthonormality error exceeds 1e-8 (a sound solve
-// gives ~n ε), or ρ exceeds both 1e-8 and 100 times its round-off floor (eq. 2.7a).
+// gives ~n ε), or ρ of a mode that is not a rigid-body mode exceeds both 1e-8 and 100 times its round-off
+// floor (eq. 2.7a); InputError naming them when zero-frequency modes are not rigid-body motions (eq. 2.7d:
+// a mechanism, a missing connection or constraint, or no rigid-body fields to compare with).
 void require_accurate(const ModeQuality& quality);
 
 }  // namespace railmodal::modal

@@ -69,6 +69,8 @@ FeModel assemble_beam(const mesher::BeamMesh& mesh, const BeamProperties& proper
   fe.Kcw = assemble(mesh, elements, &BeamElementMatrices::Kcw);
   fe.contact_dofs = vertical_dofs(Eigen::VectorXi::Constant(1, mesh.contact_node));
   fe.output_dofs = vertical_dofs(mesh.output_nodes);
+  fe.nodes = Eigen::MatrixXd::Zero(mesh.node_count(), 3);
+  fe.nodes.col(0) = mesh.x;
   return fe;
 }
 
@@ -86,6 +88,30 @@ Eigen::MatrixXd unit_columns(Eigen::Index dof_count, const Eigen::VectorXi& dofs
   return columns;
 }
 
+Eigen::MatrixXd rigid_body_fields(const FeModel& fe) {
+  const Eigen::Index n = fe.dof_count(), nodes = fe.nodes.rows();
+  if (nodes == 0) return Eigen::MatrixXd(n, 0);
+  const Eigen::RowVector3d centroid = fe.nodes.colwise().mean();
+  if (fe.model == kBeamModel) {  // w, θ = ∂w/∂x
+    Eigen::MatrixXd fields = Eigen::MatrixXd::Zero(n, 2);
+    for (Eigen::Index p = 0; p < nodes; ++p) {
+      fields(2 * p, 0) = 1.0;
+      fields(2 * p, 1) = fe.nodes(p, 0) - centroid(0);
+      fields(2 * p + 1, 1) = 1.0;
+    }
+    return fields;
+  }
+  Eigen::MatrixXd fields = Eigen::MatrixXd::Zero(n, 6);
+  for (Eigen::Index p = 0; p < nodes; ++p) {
+    const Eigen::Vector3d d = (fe.nodes.row(p) - centroid).transpose();
+    for (int i = 0; i < 3; ++i) {
+      fields(3 * p + i, i) = 1.0;
+      fields.block<3, 1>(3 * p, 3 + i) = Eigen::Vector3d::Unit(i).cross(d);
+    }
+  }
+  return fields;
+}
+
 void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer) {
   writer.write("matrices/M", fe.M, "kg");
   writer.write("matrices/K", fe.K, "N/m");
@@ -100,6 +126,7 @@ void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer) {
     writer.write("dofs/mirror", fe.mirror->dof, "index");
     writer.write("dofs/mirror_sign", fe.mirror->sign, "1");
   }
+  if (fe.nodes.rows() > 0) writer.write("nodes/xyz", fe.nodes, "m");
   writer.set_attribute("", "model", fe.model);
   writer.set_attribute("", "n_dofs", static_cast<long long>(fe.dof_count()));
 }
@@ -135,6 +162,14 @@ FeModel read_fe_model(const std::filesystem::path& path) {
     fe.mirror = MirrorMap{reader.read_index_vector("dofs/mirror", n),
                           reader.read_index_vector("dofs/mirror_sign", n)};
     validate(*fe.mirror, n, "file '" + path.string() + "', datasets 'dofs/mirror', 'dofs/mirror_sign'");
+  }
+  if (reader.has("nodes/xyz")) {
+    const Eigen::Index per_node = fe.model == kBeamModel ? 2 : 3;
+    if (n % per_node != 0) {
+      throw InputError("file '" + path.string() + "': " + std::to_string(n) + " DOFs are not " +
+                       std::to_string(per_node) + " per node");
+    }
+    fe.nodes = reader.read_matrix("nodes/xyz", n / per_node, 3);
   }
   return fe;
 }

@@ -23,8 +23,9 @@ namespace railmodal::modal {
 using SparseMatrix = Eigen::SparseMatrix<double>;  // CSC
 
 inline constexpr const char* kFeSchema = "railmodal.fe";
-// Version 2 adds the optional mirror map (dofs/mirror, dofs/mirror_sign); version 1 is still read.
-inline constexpr int kFeSchemaVersion = 2;
+// Version 2 adds the optional mirror map (dofs/mirror, dofs/mirror_sign), version 3 the node coordinates
+// (nodes/xyz, the rigid-body fields' support); versions 1 and 2 are still read (no coordinates).
+inline constexpr int kFeSchemaVersion = 3;
 inline constexpr int kFeOldestReadableVersion = 1;
 inline constexpr const char* kBeamModel = "beam1d_moving_frame";
 
@@ -34,6 +35,9 @@ struct FeModel {
   Eigen::VectorXi contact_dofs;          // loaded DOFs
   Eigen::VectorXi output_dofs;
   std::optional<MirrorMap> mirror;  // the reflection y → −y when the mesh is mirror-symmetric
+  // Node coordinates (n_nodes x 3, m; the beam's y = z = 0), node p's DOFs 2p, 2p + 1 (beam: w, θ) or
+  // 3p + i (solid: x, y, z); empty when unknown (an artifact of version 1 or 2).
+  Eigen::MatrixXd nodes;
 
   Eigen::Index dof_count() const { return M.rows(); }
 };
@@ -50,6 +54,13 @@ SparseMatrix equivalent_damping(const FeModel& fe, double speed);
 // Columns of the identity at `dofs` (n_dofs x dofs.size()): unit loads B, or
 // transposed, the rows that pick those DOFs out of a displacement vector.
 Eigen::MatrixXd unit_columns(Eigen::Index dof_count, const Eigen::VectorXi& dofs);
+
+// The rigid-body fields of the model's nodes (columns, n_dofs x k; docs/formulation.md eq. 2.7c): for a
+// solid the translations along x, y, z and the infinitesimal rotations e_i × (x − c) about the centroid c of
+// the nodes (k = 6); for the 1D beam the translation w = 1 and the rotation w = x − c, θ = 1 (k = 2); none
+// (k = 0) without node coordinates. On a cyclic mesh only some are fields of the closed model (they are
+// the reference the modes are measured against, not modes).
+Eigen::MatrixXd rigid_body_fields(const FeModel& fe);
 
 // Writes every dataset and the `model`, `n_dofs` root attributes of railmodal.fe.
 void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer);

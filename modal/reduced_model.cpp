@@ -1,5 +1,6 @@
 #include "modal/reduced_model.hpp"
 
+#include <optional>
 #include <string>
 
 #include "common/artifact.hpp"
@@ -81,6 +82,9 @@ void write_modes(const EigenPairs& modes, const ModeQuality& quality, const Redu
   writer.write("backward_error", quality.backward_error, "1");
   writer.write("relative_residual", quality.relative_residual, "1");
   writer.write("round_off_floor", quality.round_off_floor, "1");
+  writer.write("zero_backward_error", quality.zero_backward_error, "1");
+  writer.write("rigid_content", quality.rigid_content, "1");
+  writer.write("rigid", quality.rigid, "1");
   writer.write("reduced/G", model.G, "1/m");
   writer.write("reduced/A", model.A, "1/m^2");
   writer.write("reduced/Cw", model.Cw, "1/s");
@@ -93,6 +97,7 @@ void write_modes(const EigenPairs& modes, const ModeQuality& quality, const Redu
   writer.set_attribute("", "max_backward_error", quality.max_backward_error);
   writer.set_attribute("", "max_relative_residual", quality.max_relative_residual);
   writer.set_attribute("", "max_orthonormality_error", quality.orthonormality_error);
+  writer.set_attribute("", "rigid_mode_count", static_cast<long long>(quality.rigid_count));
 }
 
 io::ArtifactReader open_modes_artifact(const std::filesystem::path& path) {
@@ -102,6 +107,16 @@ io::ArtifactReader open_modes_artifact(const std::filesystem::path& path) {
 Eigen::Index stored_mode_count(const std::filesystem::path& path) {
   const io::ArtifactReader reader = open_modes_artifact(path);
   return reader.read_vector("omega").size();
+}
+
+Eigen::Index stored_rigid_mode_count(const std::filesystem::path& path) {
+  const io::ArtifactReader reader = open_modes_artifact(path);
+  if (reader.header().schema_version < 3) return 0;
+  const std::optional<double> count = reader.numeric_attribute("", "rigid_mode_count");
+  if (!count || !(*count >= 0.0)) {
+    throw InputError("file '" + path.string() + "': missing or negative root attribute 'rigid_mode_count'");
+  }
+  return static_cast<Eigen::Index>(*count);
 }
 
 void require_modes_of(const std::filesystem::path& modes_path, const std::filesystem::path& fe_path) {

@@ -20,8 +20,10 @@ namespace railmodal::modal {
 
 inline constexpr const char* kModesSchema = "railmodal.modes";
 // Version 2: `backward_error` (η) and `relative_residual` (ρ, version 1 stored η under that name) with
-// `round_off_floor`; the reduced model is unchanged, so version 1 artifacts are still read.
-inline constexpr int kModesSchemaVersion = 2;
+// `round_off_floor`; version 3: `zero_backward_error` (β), `rigid_content` (c), `rigid` and the root
+// attribute `rigid_mode_count` (eqs. 2.7b–2.7d). The reduced model is unchanged, so versions 1 and 2 are
+// still read.
+inline constexpr int kModesSchemaVersion = 3;
 inline constexpr int kModesOldestReadableVersion = 1;
 
 struct ReducedModel {
@@ -57,6 +59,9 @@ ReducedModel read_reduced_model(const std::filesystem::path& path, Eigen::Index 
 io::ArtifactReader open_modes_artifact(const std::filesystem::path& path);
 // The number of modes a railmodal.modes artifact holds.
 Eigen::Index stored_mode_count(const std::filesystem::path& path);
+// The number of rigid-body modes among them (eq. 2.7d); 0 for an artifact of version 1 or 2, which did not
+// classify them.
+Eigen::Index stored_rigid_mode_count(const std::filesystem::path& path);
 // InputError unless the modes artifact was computed from this FE artifact
 // (its `inputs` record the FE file's SHA-256): modes of another model would
 // silently give a wrong reduced model and correction.

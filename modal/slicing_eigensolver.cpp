@@ -268,17 +268,45 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   double lower = pencil.shift();
   Eigen::Index count_lower = 0;
   Run run = run_at_shift(pencil, nev, nearest);
+  // Zero-frequency modes (rigid-body, λ ≤ λ₀ = 1e-10 ‖K‖₁/‖M‖₁: eq. 2.7d) are the nearest to σ₀: their
+  // θ = 1/|σ₀| dwarf the flexible modes' and the solves' forward error along them (~ε κ(K − σ₀M) θ_max)
+  // holds the flexible Ritz vectors at ρ ~ 1e-8; and they take part of the run's nev. Once a run has found a
+  // mode beyond them (so all of them), the first run is repeated at σ₁ = −λ_f, λ_f the lowest flexible λ
+  // found (K − σ₁M positive definite, the zero and the low flexible θ within a factor 2), with nev more
+  // than the zero modes (eq. 2.6e).
+  const double lambda_zero = kZeroEigenvalue * lambda_scale;
+  for (Eigen::Index first_nev = nev;;) {
+    const Eigen::ArrayXd& found_lambda = run.modes.lambda.array();
+    const Eigen::Index zeros = (found_lambda <= lambda_zero).count();
+    if (zeros == 0) break;
+    if (zeros < found_lambda.size()) {
+      const double lowest_flexible =
+          (found_lambda > lambda_zero).select(found_lambda, lambda_scale).minCoeff();
+      pencil.factorize(std::min(lower, -lowest_flexible));
+      log::info("slicing: ", zeros, " zero-frequency modes; the first run repeated at ", pencil.shift(),
+                " rad^2/s^2 with nev = ", zeros + nev);
+      run = run_at_shift(pencil, zeros + nev, nearest);
+      break;
+    }
+    if (first_nev >= n - 1) break;
+    first_nev = 2 * first_nev + nev;
+    run = run_at_shift(pencil, first_nev, nearest);
+  }
   std::vector<Pairs> slices;
   Eigen::Index found = 0;
   long long solves_mark = 0;
   double time_mark = 0.0;  // the first run counts in slice 1
   for (int index = 0, attempt = 0;;) {
     const Pairs above = modes_in(run, lower, run.top());
-    const Eigen::Index wanted =
-        selection.count ? *selection.count - found : (above.lambda.array() <= lambda_stop).count();
+    // Never a boundary among the zero-frequency modes, whose λ are round-off (a count there is ill-posed,
+    // a factorisation singular): a count of modes inside them takes them all.
+    const Eigen::Index zeros = (above.lambda.array() <= lambda_zero).count();
+    const Eigen::Index wanted = std::max(
+        zeros, selection.count ? *selection.count - found : (above.lambda.array() <= lambda_stop).count());
     const bool closing = wanted < above.lambda.size();
     const std::optional<double> upper =
-        closing ? closing_boundary(lower, above, wanted, lambda_scale) : slice_boundary(above, lambda_scale);
+        closing ? closing_boundary(lower, above, wanted, lambda_scale)
+                : slice_boundary(modes_in(run, std::max(lower, lambda_zero), run.top()), lambda_scale);
     Pairs slice;
     Eigen::Index inertia = -1;
     if (upper) {

@@ -208,6 +208,7 @@ FeModel assemble_rail(const mesher::RailMesh& mesh, const SolidMaterial& materia
   // 4. The mirror map when the nodes are symmetric about y = 0 (a mirror-meshed section, eq. 2.6i): to
   //    1e-9 of the mesh's extent, where the mesher's images agree to round-off.
   fe.mirror = mirror_map_of_nodes(mesh.nodes, 1e-9);
+  fe.nodes = mesh.nodes;  // the rigid-body fields' support (eq. 2.7c)
   return fe;
 }
 

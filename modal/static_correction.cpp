@@ -46,6 +46,14 @@ void subtract_modal_flexibility(const ReducedModel& model, double speed, StaticC
 
 }  // namespace
 
+void require_constrained(Eigen::Index rigid_modes) {
+  if (rigid_modes > 0) {
+    throw InputError(log::cat("static correction: the model has ", rigid_modes,
+                              " rigid-body modes; static correction needs a constrained model or inertia "
+                              "relief (not implemented)"));
+  }
+}
+
 StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen::MatrixXd& loads) {
   SparseMatrix k_eq = equivalent_stiffness(fe, speed);
   k_eq.makeCompressed();

@@ -45,6 +45,10 @@ struct StaticSolution {
 // K_eq is singular or the residual shows it nearly is.
 StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen::MatrixXd& loads);
 
+// InputError unless the model is constrained: with rigid-body modes (a free-free body, eq. 2.7d) K_eq is
+// singular and K_eq⁻¹B does not exist; the correction would need inertia relief (not implemented).
+void require_constrained(Eigen::Index rigid_modes);
+
 // R of eq. 5.1 for the modes of `model` (already truncated to m). The loaded
 // DOFs are model.contact_dofs, which must be the FE model's.
 StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed);

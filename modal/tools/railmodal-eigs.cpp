@@ -17,7 +17,9 @@
 // railmodal.modes (docs/artifacts.md). Solver: dense for small models,
 // spectrum-slicing shift-invert Lanczos with inertia counts (eqs. 2.6a–2.6f)
 // for large ones (--solver auto picks by the DOF count); a mirror-symmetric rail by symmetry class
-// (eq. 2.6i).
+// (eq. 2.6i). Zero-frequency modes are classified by their null-vector backward error and rigid-body
+// content (eqs. 2.7b–2.7d): rigid-body modes are stored as such, any other zero mode (a mechanism) fails.
+#include <algorithm>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -111,13 +113,32 @@ int main(int argc, char** argv) {
       split = std::make_unique<railmodal::modal::MirrorSplitEigensolver>(
           *solver, *fe.mirror, railmodal::modal::blas::threads() >= 2);
     }
-    const railmodal::modal::EigenPairs pairs =
-        (split ? *split : *solver).lowest_modes(stiffness, fe.M, selection);
+    railmodal::modal::EigenPairs pairs = (split ? *split : *solver).lowest_modes(stiffness, fe.M, selection);
     railmodal::log::info("solved for ", pairs.omega.size(), " modes in ", clock.lap(), " s");
 
-    // 4. Check every mode independently of the solver (eq. 2.7).
-    const railmodal::modal::ModeQuality quality = railmodal::modal::mode_quality(stiffness, fe.M, pairs);
+    // 4. Check every mode independently of the solver (eq. 2.7), the zero-frequency ones by their
+    //    rigid-body content (eqs. 2.7b–2.7d), separated first where the solver mixed rigid-body motions
+    //    with other zero modes.
+    const Eigen::MatrixXd rigid_fields = railmodal::modal::rigid_body_fields(fe);
+    if (railmodal::modal::separate_rigid_modes(stiffness, fe.M, rigid_fields, pairs)) {
+      railmodal::log::info("separated the zero-frequency modes into rigid-body motions and the rest");
+    }
+    const railmodal::modal::ModeQuality quality =
+        railmodal::modal::mode_quality(stiffness, fe.M, pairs, rigid_fields);
     railmodal::modal::require_accurate(quality);
+    if (quality.rigid_count > 0) {
+      double lambda = 0.0, beta = 0.0, defect = 0.0;
+      for (Eigen::Index r = 0; r < quality.rigid.size(); ++r) {
+        if (!quality.rigid(r)) continue;
+        lambda = std::max(lambda, pairs.omega(r) * pairs.omega(r));
+        beta = std::max(beta, quality.zero_backward_error(r));
+        defect = std::max(defect, 1.0 - quality.rigid_content(r));
+      }
+      railmodal::log::info(quality.rigid_count, " rigid-body modes (w^2 <= ", lambda, " rad^2/s^2, limit ",
+                           quality.zero_eigenvalue_limit, "; |K phi| / (|K| |phi|) <= ", beta, ", limit ",
+                           railmodal::modal::kZeroBackwardError, "; rigid content >= 1 - ", defect,
+                           ", limit 1 - ", railmodal::modal::kRigidContentDefect, "; eq. 2.7d)");
+    }
     railmodal::log::info("checked the residuals and M-orthonormality in ", clock.lap(), " s");
 
     // 5. Project the moving-frame and bed matrices on the modes (eq. 2.7).

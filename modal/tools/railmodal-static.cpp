@@ -13,7 +13,8 @@
 // correction = physical static solution at the loaded DOFs" (eq. 5.2) is
 // checked and its relative error stored. The modes must have been computed
 // from this FE artifact (its SHA-256 among their inputs). Writes
-// railmodal.static (docs/artifacts.md).
+// railmodal.static (docs/artifacts.md). A free model (rigid-body modes, eq. 2.7d) is refused: K_eq is
+// singular.
 #include <string>
 
 #include "common/log.hpp"
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
     // 2. Read the physical matrices and the reduced model of the first m modes
     //    (computed from those very matrices).
     railmodal::modal::require_modes_of(modes_path, fe_path);
+    railmodal::modal::require_constrained(railmodal::modal::stored_rigid_mode_count(modes_path));
     const railmodal::modal::FeModel fe = railmodal::modal::read_fe_model(fe_path);
     const railmodal::modal::ReducedModel model = railmodal::modal::read_reduced_model(modes_path, modes);
 

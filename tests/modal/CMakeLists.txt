@@ -28,3 +28,6 @@ railmodal_add_test(rail_bending_pairs_test SOURCES rail_bending_pairs_test.cpp L
 # railmodal-export-modes on a small rail: the .msh reopened with gmsh, the .vtu node order, bad inputs.
 railmodal_add_test(mode_export_test SOURCES mode_export_test.cpp LIBS railmodal_modal railmodal::gmsh)
 add_dependencies(mode_export_test railmodal-mesh-rail railmodal-assemble railmodal-eigs railmodal-export-modes)
+# Free-free models (a cube, a UIC60 segment, a beam) through the dense, slicing and mirror-split solvers:
+# rigid-body modes classified as such, zero modes that are not rigid-body motions reported (eq. 2.7d).
+railmodal_add_test(rigid_modes_test SOURCES rigid_modes_test.cpp LIBS railmodal_modal)

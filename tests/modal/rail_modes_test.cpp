@@ -4,7 +4,8 @@
 // §5): the static-correction identity at the contact node's x, y, z against an extended-precision solve;
 // the reduced model read back = the leading block of the stored set = a fresh projection; sliced modes =
 // dense modes = a single shift, repeated pairs compared as subspaces; a free segment without bed has
-// exactly six rigid-body modes.
+// exactly six rigid-body modes, recorded as such by the sliced and the dense runs (eq. 2.7d), and the
+// static tool refuses it.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -393,13 +394,57 @@ TEST_F(RailModes, FreeSegmentWithoutBedHasExactlySixRigidBodyModes) {
               pairs.omega.head(6).maxCoeff(), zero, pairs.omega(6) / (2 * std::numbers::pi), sine);
   EXPECT_LT(sine, zero * zero / (pairs.omega(6) * pairs.omega(6)));
 
-  // Without bed K_eq is singular (rigid translations): the static tool refuses with a numerical error.
+  // The artifact records them as rigid-body modes (eq. 2.7d), the flexible modes' ρ as on the bed.
+  const io::ArtifactReader reader = open_modes_artifact(path("free.modes.h5"));
+  EXPECT_EQ(reader.header().schema_version, kModesSchemaVersion);
+  EXPECT_EQ(reader.numeric_attribute("", "rigid_mode_count"), 6.0);
+  const Eigen::VectorXi flags = reader.read_index_vector("rigid", kModes);
+  const Eigen::VectorXd beta = reader.read_vector("zero_backward_error", kModes);
+  const Eigen::VectorXd content = reader.read_vector("rigid_content", kModes);
+  for (Eigen::Index r = 0; r < kModes; ++r) {
+    EXPECT_EQ(flags(r), r < 6 ? 1 : 0) << "mode " << r;
+    if (r < 6) {
+      EXPECT_LE(beta(r), kZeroBackwardError) << "mode " << r;
+      EXPECT_LE(1 - content(r), kRigidContentDefect) << "mode " << r;
+    }
+  }
+  EXPECT_LE(*reader.numeric_attribute("", "max_relative_residual"), 1e-8);
+  EXPECT_EQ(stored_rigid_mode_count(path("free.modes.h5")), 6);
+
+  // Without bed K_eq is singular: the static tool refuses, naming the rigid-body modes.
   const int status = run("static",
                          "--fe " + fe_path + " --modes-file " + path("free.modes.h5") + " --modes 20 " +
                              kSpeedOption + " -o " + path("free.static.h5"),
                          false);
-  EXPECT_EQ(status, 3) << last_error_;
-  EXPECT_NE(last_error_.find("singular"), std::string::npos) << last_error_;
+  EXPECT_EQ(status, 2) << last_error_;
+  EXPECT_NE(last_error_.find("the model has 6 rigid-body modes; static correction needs a constrained model "
+                             "or inertia relief (not implemented)"),
+            std::string::npos)
+      << last_error_;
+}
+
+// The default path of the free segment, the dense solver by symmetry class (1896 DOFs; the whole model dense
+// is in rigid_modes_test): the same six rigid-body modes and flexible frequencies as the sliced run (ω to
+// ~ε λ_max/λ₇ ≈ 2e-9), and the log names them.
+TEST_F(RailModes, FreeSegmentThroughTheDenseSolverHasTheSameRigidBodyModes) {
+  const std::string fe_path = rail_fe(true);
+  constexpr Eigen::Index kModes = 20;
+  const EigenPairs sliced =
+      stored_pairs(modes(fe_path, "sliced.modes.h5", "--solver slicing --slice-modes 8", kModes));
+  for (const std::string symmetry : {"auto"}) {
+    SCOPED_TRACE(symmetry);
+    const std::string name = "dense-" + symmetry + ".modes.h5";
+    const testing::ToolRun r = testing::run_command(
+        "OMP_NUM_THREADS=1 " + testing::tool("railmodal-eigs") + " --fe " + fe_path + " --modes " +
+            std::to_string(kModes) + " --solver dense --symmetry " + symmetry + " -o " + path(name),
+        file("stderr.txt"));  // not quiet: the log
+    ASSERT_EQ(r.status, 0) << r.errors;
+    EXPECT_NE(r.errors.find("6 rigid-body modes (w^2 <= "), std::string::npos) << r.errors;
+    EXPECT_EQ(stored_rigid_mode_count(path(name)), 6);
+    const EigenPairs dense = stored_pairs(path(name));
+    for (Eigen::Index r = 6; r < kModes; ++r)
+      EXPECT_NEAR(dense.omega(r) / sliced.omega(r), 1.0, 1e-8) << "mode " << r;
+  }
 }
 
 }  // namespace

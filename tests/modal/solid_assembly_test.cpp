@@ -32,53 +32,14 @@
 namespace rm = railmodal::mesher;
 namespace rmod = railmodal::modal;
 using railmodal::testing::nodal_field;
+using railmodal::testing::rectangle_bar;
+using railmodal::testing::rectangle_section;
 using railmodal::testing::rigid_modes;
 using std::numbers::pi;
 
 namespace {
 
 const rmod::SolidMaterial kSteel{};  // E = 210 GPa, ν = 0.3, ρ = 7850 kg/m³
-
-// Structured 8-node section of the rectangle [−w/2, w/2] × [0, h] with ny × nz quadrilaterals (ny even, so
-// that a node sits at the crown top y = 0): corners first, then mid-side nodes; counter-clockwise outline.
-rm::SectionMesh rectangle_section(double w, double h, int ny, int nz) {
-  rm::SectionMesh s;
-  const int corners = (ny + 1) * (nz + 1);
-  auto corner = [&](int j, int k) { return k * (ny + 1) + j; };
-  auto horizontal = [&](int j, int k) { return corners + k * ny + j; };  // (j,k)–(j+1,k)
-  auto vertical = [&](int j, int k) { return corners + (nz + 1) * ny + k * (ny + 1) + j; };  // (j,k)–(j,k+1)
-  s.corner_count = corners;
-  s.nodes.resize(corners + (nz + 1) * ny + nz * (ny + 1), 2);
-  auto y = [&](double j) { return -0.5 * w + w * j / ny; };
-  auto z = [&](double k) { return h * k / nz; };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j) {
-      s.nodes.row(corner(j, k)) << y(j), z(k);
-      if (j < ny) s.nodes.row(horizontal(j, k)) << y(j + 0.5), z(k);
-      if (k < nz) s.nodes.row(vertical(j, k)) << y(j), z(k + 0.5);
-    }
-  s.quads.resize(ny * nz, 8);
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      s.quads.row(k * ny + j) << corner(j, k), corner(j + 1, k), corner(j + 1, k + 1), corner(j, k + 1),
-          horizontal(j, k), vertical(j + 1, k), horizontal(j, k + 1), vertical(j, k);
-  std::vector<std::array<int, 3>> edges;
-  for (int j = 0; j < ny; ++j) edges.push_back({corner(j, 0), horizontal(j, 0), corner(j + 1, 0)});
-  for (int k = 0; k < nz; ++k) edges.push_back({corner(ny, k), vertical(ny, k), corner(ny, k + 1)});
-  for (int j = ny; j > 0; --j) edges.push_back({corner(j, nz), horizontal(j - 1, nz), corner(j - 1, nz)});
-  for (int k = nz; k > 0; --k) edges.push_back({corner(0, k), vertical(0, k - 1), corner(0, k - 1)});
-  s.boundary_edges.resize(static_cast<Eigen::Index>(edges.size()), 3);
-  for (std::size_t e = 0; e < edges.size(); ++e)
-    for (int a = 0; a < 3; ++a) s.boundary_edges(static_cast<Eigen::Index>(e), a) = edges[e][a];
-  s.contact_node = corner(ny / 2, nz);
-  return s;
-}
-
-// A bar of length L with `layers` equal elements along x (the station x = 0 is in the middle).
-rm::RailMesh rectangle_bar(double w, double h, int ny, int nz, double length, int layers, bool cyclic) {
-  return rm::extrude(rectangle_section(w, h, ny, nz),
-                     Eigen::VectorXd::LinSpaced(layers + 1, -0.5 * length, 0.5 * length), cyclic);
-}
 
 Eigen::MatrixXd dense(const rmod::SparseMatrix& m) {
   return Eigen::MatrixXd(m);
