@@ -114,4 +114,42 @@ Eigen::SparseMatrix<double> class_basis(const MirrorMap& mirror, Parity parity) 
   return basis;
 }
 
+std::optional<Eigen::VectorXi> mode_parities(const MirrorMap& mirror, const Eigen::MatrixXd& shapes,
+                                             double tolerance) {
+  Eigen::VectorXi parity(shapes.cols());
+  for (Eigen::Index j = 0; j < shapes.cols(); ++j) {
+    const auto phi = shapes.col(j);
+    double even = 0.0, odd = 0.0;  // max |φ − Rφ|, max |φ + Rφ|
+    for (Eigen::Index i = 0; i < phi.size(); ++i) {
+      const double image = mirror.sign(i) * phi(mirror.dof(i));
+      even = std::max(even, std::abs(phi(i) - image));
+      odd = std::max(odd, std::abs(phi(i) + image));
+    }
+    const double bound = tolerance * phi.cwiseAbs().maxCoeff();
+    if (even <= bound)
+      parity(j) = 1;
+    else if (odd <= bound)
+      parity(j) = -1;
+    else
+      return std::nullopt;
+  }
+  return parity;
+}
+
+void separate_classes(Eigen::MatrixXd& projected, const Eigen::VectorXi& parity, double tolerance,
+                      const std::string& what) {
+  const double largest = projected.cwiseAbs().maxCoeff();
+  double across = 0.0;
+  for (Eigen::Index j = 0; j < projected.cols(); ++j)
+    for (Eigen::Index i = 0; i < projected.rows(); ++i)
+      if (parity(i) != parity(j)) across = std::max(across, std::abs(projected(i, j)));
+  if (!(across <= tolerance * largest))
+    throw NumericalError(
+        log::cat("projected ", what, " couples the even and odd mirror classes (largest entry ", across,
+                 " against ", largest, "): the FE operator does not commute with the reflection"));
+  for (Eigen::Index j = 0; j < projected.cols(); ++j)
+    for (Eigen::Index i = 0; i < projected.rows(); ++i)
+      if (parity(i) != parity(j)) projected(i, j) = 0.0;
+}
+
 }  // namespace railmodal::modal

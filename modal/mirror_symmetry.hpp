@@ -35,6 +35,18 @@ double mirror_asymmetry(const Eigen::SparseMatrix<double>& a, const MirrorMap& m
 enum class Parity { even, odd };
 const char* name(Parity parity);
 
+// The class of each mode (column of `shapes`): +1 where R φ = φ, −1 where R φ = −φ, each to `tolerance`
+// times max |φ|; none when some mode is of neither class (a whole-model solve mixes degenerate even and odd
+// modes).
+std::optional<Eigen::VectorXi> mode_parities(const MirrorMap& mirror, const Eigen::MatrixXd& shapes,
+                                             double tolerance);
+
+// Sets to exactly zero the entries of a projected operator ΦᵀXΦ between an even and an odd mode (zero in
+// exact arithmetic for an X that commutes with R, eq. 2.7b), after checking that they are at round-off:
+// NumericalError naming `what` when one exceeds `tolerance` times the largest entry.
+void separate_classes(Eigen::MatrixXd& projected, const Eigen::VectorXi& parity, double tolerance,
+                      const std::string& what);
+
 // Orthonormal basis T (n x n_c, sparse) of one class: (e_i + π s_i e_p(i))/√2 for each pair i < p(i) (π = ±1
 // the parity), and e_i for a DOF on the plane (p(i) = i) whose sign is the parity's.
 Eigen::SparseMatrix<double> class_basis(const MirrorMap& mirror, Parity parity);

@@ -1,5 +1,6 @@
 #include "modal/reduced_model.hpp"
 
+#include <optional>
 #include <string>
 
 #include "common/artifact.hpp"
@@ -50,16 +51,29 @@ ReducedModel ReducedModel::leading(Eigen::Index m) const {
 
 ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta) {
   const Eigen::MatrixXd& phi = modes.shapes;
-  return {modes.omega,
-          zeta,
-          project_sparse(fe.G, phi),
-          project_sparse(fe.A, phi),
-          project_sparse(fe.Cw, phi),
-          project_sparse(fe.Kcw, phi),
-          rows_at(phi, fe.contact_dofs),
-          rows_at(phi, fe.output_dofs),
-          fe.contact_dofs,
-          fe.output_dofs};
+  ReducedModel model{modes.omega,
+                     zeta,
+                     project_sparse(fe.G, phi),
+                     project_sparse(fe.A, phi),
+                     project_sparse(fe.Cw, phi),
+                     project_sparse(fe.Kcw, phi),
+                     rows_at(phi, fe.contact_dofs),
+                     rows_at(phi, fe.output_dofs),
+                     fe.contact_dofs,
+                     fe.output_dofs};
+  // Eq. 2.7b: modes of the mirror classes (φ = T_c ψ is exactly even or odd) decouple G̃, Ã, C̃w, K̃cw
+  // exactly; the round-off between the classes is dropped so the solver sees the two blocks
+  // (docs/integrators.md (4.2a)). Mixed modes of a whole-model solve keep the matrices as they are.
+  constexpr double pure_class = 1e-12;  // φ = T_c ψ: its pairs are equal or opposite to the last bit
+  constexpr double round_off = 1e-10;  // cross-class entries of a commuting operator: ~ε n ‖X‖ ‖φ‖²
+  if (!fe.mirror) return model;
+  const std::optional<Eigen::VectorXi> parity = mode_parities(*fe.mirror, phi, pure_class);
+  if (!parity) return model;
+  separate_classes(model.G, *parity, round_off, "G");
+  separate_classes(model.A, *parity, round_off, "A");
+  separate_classes(model.Cw, *parity, round_off, "Cw");
+  separate_classes(model.Kcw, *parity, round_off, "Kcw");
+  return model;
 }
 
 Eigen::MatrixXd modal_stiffness(const ReducedModel& model, double speed) {

@@ -37,7 +37,8 @@ struct ReducedModel {
   ReducedModel leading(Eigen::Index m) const;
 };
 
-// Projection of the FE matrices on the modes (eq. 2.7); `zeta` one per mode.
+// Projection of the FE matrices on the modes (eq. 2.7), the mirror classes exactly decoupled (eq. 2.7b);
+// `zeta` one per mode.
 ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta);
 
 // K̃(V) = diag(ω²) − V² Ã + V K̃cw  (eq. 2.8)

@@ -1,8 +1,14 @@
 // Decoupled exponential stepping (decoupled_stepper.hpp; docs/integrators.md §4.2–§4.4).
 #include "solver/decoupled_stepper.hpp"
 
+#include <algorithm>
+#include <exception>
+#include <numeric>
+#include <optional>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
 
+#include "modal/blas.hpp"
 #include "solver/phi_functions.hpp"
 
 namespace railmodal::solver {
@@ -52,9 +58,49 @@ MatrixXd interleaved_output_transposed(const MatrixXcd& a) {
 
 }  // namespace
 
+// One eigen-decomposition per uncoupled block (4.2a): the dgeev's cost falls as the cube of the block size,
+// and the blocks run side by side, one core each.
 StateSpaceBasis decoupled_basis(const SecondOrderSystem& system, const DecoupledOptions& options) {
-  const MatrixXd a = system.state_matrix();
-  return StateSpaceBasis(a, state_scaling(a), spectral_options(options));
+  const SpectralOptions spectral = spectral_options(options);
+  const UncoupledBlocks blocks = system.uncoupled_blocks();
+  if (blocks.size() == 1) {
+    const MatrixXd a = system.state_matrix();
+    return StateSpaceBasis(a, state_scaling(a), spectral);
+  }
+  const Index n = system.size(), count = static_cast<Index>(blocks.size());
+  std::vector<std::vector<Index>> state_coordinates(count);
+  for (Index b = 0; b < count; ++b) {  // [q_b; v_b] rows of the whole state
+    state_coordinates[b] = blocks[b];
+    for (Index i : blocks[b]) state_coordinates[b].push_back(n + i);
+  }
+  // Largest blocks first, so that the dynamic schedule ends with the small ones.
+  std::vector<Index> order(count);
+  std::iota(order.begin(), order.end(), Index{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](Index a, Index b) { return blocks[a].size() > blocks[b].size(); });
+  std::vector<MatrixXd> matrices(count);
+  for (Index b = 0; b < count; ++b) matrices[b] = system.state_matrix(blocks[b]);
+  std::vector<std::optional<StateSpaceBasis>> parts(count);
+  std::exception_ptr failure;
+  {
+    const modal::blas::SerialKernels serial;  // the blocks, not LAPACK's kernels, share the cores
+#pragma omp parallel for schedule(dynamic, 1)
+    for (Index j = 0; j < count; ++j) {
+      const Index b = order[j];
+      try {
+        parts[b].emplace(matrices[b], state_scaling(matrices[b]), spectral);
+        MatrixXd().swap(matrices[b]);
+      } catch (...) {
+#pragma omp critical(railmodal_decoupled_basis)
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  std::vector<StateSpaceBasis> bases;
+  bases.reserve(count);
+  for (auto& part : parts) bases.push_back(std::move(*part));
+  return StateSpaceBasis::direct_sum(bases, state_coordinates, 2 * n, spectral);
 }
 
 DecoupledStepper::DecoupledStepper(const StateSpaceBasis& basis, const SecondOrderSystem& system, double h,

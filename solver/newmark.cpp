@@ -26,12 +26,12 @@ void unbalanced_force(const SecondOrderSystem& system, const VectorXd& f, Newmar
 IntegrationResult integrate_newmark(const SecondOrderSystem& system, const LoadFunction& load,
                                     const TimeGrid& grid, const InitialState& initial) {
   Stopwatch clock;
-  // 1. Grid, effective matrix S = M + h/2 C + h^2/4 K factorised once (4.16).
+  // 1. Grid, effective matrix S = M + h/2 C + h^2/4 K factorised once (4.16), block by block (4.16a).
   const OutputGrid out = output_grid(grid, scheme);
   const Index k_out = steps_per_output(grid, scheme);
   const Index n = system.size();
   const double h = grid.step;
-  const auto effective = system.factorise_combination(1.0, 0.5 * h, 0.25 * h * h);
+  const auto effective = system.effective_response(1.0, 0.5 * h, 0.25 * h * h);
 
   // 2. Initial state and consistent acceleration M a0 = B f(0) - C v0 - K q0 (4.17).
   const VectorXd x0 = initial_state_vector(initial, n, scheme);
@@ -48,15 +48,14 @@ IntegrationResult integrate_newmark(const SecondOrderSystem& system, const LoadF
   recorder.record(0.0, f, write);
   const double setup_seconds = clock.lap();
 
-  // 3. Stepping (4.15): predictors in place, one solve per step, correctors.
+  // 3. Stepping (4.15): predictors in place, the acceleration from them (4.16), correctors.
   const Index steps = (out.samples - 1) * k_out;
   for (Index j = 1; j <= steps; ++j) {
     const double t = static_cast<double>(j) * h;
     load_at(t, f);
     s.q += h * s.v + (0.25 * h * h) * s.a;
     s.v += (0.5 * h) * s.a;
-    unbalanced_force(system, f, s, s.a);
-    effective->solve_in_place(s.a);
+    effective->solve(f, s.v, s.q, s.a);
     s.q += (0.25 * h * h) * s.a;
     s.v += (0.5 * h) * s.a;
     if (j % k_out == 0) recorder.record(t, f, write);

@@ -14,6 +14,7 @@
 #include <Eigen/Sparse>
 #include <functional>
 #include <memory>
+#include <vector>
 
 namespace railmodal::solver {
 
@@ -32,6 +33,19 @@ class FactorisedMatrix {
   virtual void solve_in_place(VectorRef rhs) const = 0;  // rhs <- A^-1 rhs, no allocation
 };
 
+// Newmark's acceleration update (4.16): a = S^-1 (B f - C v - K q) with the effective matrix
+// S = a_m M + a_c C + a_k K factorised (or its products precomputed) once; no allocation per call.
+class EffectiveResponse {
+ public:
+  virtual ~EffectiveResponse() = default;
+  virtual void solve(ConstVectorRef f, ConstVectorRef v, ConstVectorRef q, VectorRef a) const = 0;
+};
+
+// Sets of coordinates whose equations are uncoupled: M, C and K are exactly zero between any two sets
+// (a mirror-symmetric rail's even and odd mode classes, docs/integrators.md (4.2a)). Each set ascending,
+// the sets ordered by their first coordinate.
+using UncoupledBlocks = std::vector<std::vector<Index>>;
+
 class SecondOrderSystem {
  public:
   // Checks B (size x nl), Y (ny x size) and R (ny x nl, or empty); throws
@@ -42,13 +56,16 @@ class SecondOrderSystem {
   virtual void damping_times(ConstVectorRef v, VectorRef out) const = 0;    // out = C v
   virtual void stiffness_times(ConstVectorRef q, VectorRef out) const = 0;  // out = K q
   virtual void mass_solve_in_place(VectorRef rhs) const = 0;                // rhs <- M^-1 rhs
-  // Factorisation of a_m M + a_c C + a_k K (Newmark's effective matrix).
-  // Throws NumericalError if the combination is singular.
-  virtual std::unique_ptr<FactorisedMatrix> factorise_combination(double a_m, double a_c,
-                                                                  double a_k) const = 0;
+  // Newmark's update with S = a_m M + a_c C + a_k K (4.16). Throws NumericalError if S is singular.
+  virtual std::unique_ptr<EffectiveResponse> effective_response(double a_m, double a_c, double a_k) const = 0;
 
-  // Dense state matrix [[0, I], [-M^-1 K, -M^-1 C]] (2n x 2n), (4.2), built
-  // column by column from the operations above.
+  // The uncoupled sets of coordinates (4.2a); one set of all coordinates unless a realisation knows better.
+  virtual UncoupledBlocks uncoupled_blocks() const;
+  // Dense state matrix [[0, I], [-M^-1 K, -M^-1 C]] (4.2) of the subsystem of `coordinates`, a union of
+  // uncoupled blocks: rows and columns [q_c; v_c], 2|c| x 2|c|. Built column by column from the
+  // operations above unless a realisation has the matrices at hand.
+  virtual MatrixXd state_matrix(const std::vector<Index>& coordinates) const;
+  // The whole system's state matrix (2n x 2n).
   MatrixXd state_matrix() const;
   // M^-1 B (n x nl): the load as it enters the accelerations.
   MatrixXd mass_inverse_load() const;
@@ -66,7 +83,9 @@ class SecondOrderSystem {
 };
 
 // Reduced modal model or any small dense system. An empty `mass` means M = I
-// (M-normalised modes).
+// (M-normalised modes). The matrices are kept as their uncoupled diagonal blocks (4.2a), found from
+// their exact zeros, and every operation works block by block: a rail's two mirror classes halve the
+// cost of each product, solve and eigen-decomposition.
 class DenseSecondOrderSystem final : public SecondOrderSystem {
  public:
   DenseSecondOrderSystem(MatrixXd mass, MatrixXd damping, MatrixXd stiffness, MatrixXd load,
@@ -74,11 +93,22 @@ class DenseSecondOrderSystem final : public SecondOrderSystem {
   void damping_times(ConstVectorRef v, VectorRef out) const override;
   void stiffness_times(ConstVectorRef q, VectorRef out) const override;
   void mass_solve_in_place(VectorRef rhs) const override;
-  std::unique_ptr<FactorisedMatrix> factorise_combination(double a_m, double a_c, double a_k) const override;
+  std::unique_ptr<EffectiveResponse> effective_response(double a_m, double a_c, double a_k) const override;
+  UncoupledBlocks uncoupled_blocks() const override;
+  using SecondOrderSystem::state_matrix;
+  MatrixXd state_matrix(const std::vector<Index>& coordinates) const override;
+
+  struct Block {
+    std::vector<Index> coordinates;
+    MatrixXd mass, damping, stiffness;  // mass empty for M = I
+    Eigen::LLT<MatrixXd> mass_factor;
+  };
 
  private:
-  MatrixXd mass_, damping_, stiffness_;
-  Eigen::LLT<MatrixXd> mass_factor_;  // unused when mass_ is empty
+  void block_times(MatrixXd Block::*matrix, ConstVectorRef x, VectorRef out) const;
+
+  std::vector<Block> blocks_;
+  mutable VectorXd gathered_, product_;  // a block's slice of the argument and of the result
 };
 
 // Physical FE model: sparse M (symmetric positive definite; its lower
@@ -94,7 +124,7 @@ class SparseSecondOrderSystem final : public SecondOrderSystem {
   void damping_times(ConstVectorRef v, VectorRef out) const override;
   void stiffness_times(ConstVectorRef q, VectorRef out) const override;
   void mass_solve_in_place(VectorRef rhs) const override;
-  std::unique_ptr<FactorisedMatrix> factorise_combination(double a_m, double a_c, double a_k) const override;
+  std::unique_ptr<EffectiveResponse> effective_response(double a_m, double a_c, double a_k) const override;
 
  private:
   Eigen::SparseMatrix<double> mass_, damping_, stiffness_;

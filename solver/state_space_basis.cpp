@@ -318,7 +318,72 @@ void report_residuals(const MatrixXd& a, const MatrixXd& basis, const MatrixXd& 
   }
   report["biorthogonality_residual"] = biorthogonality;
   report["eigen_residual"] = eigen;
-  report["estimated_condition_V"] = estimated_norm(basis, rng) * estimated_norm(rows, rng);
+  report["estimated_norm_V"] = estimated_norm(basis, rng);
+  report["estimated_norm_W"] = estimated_norm(rows, rng);
+  report["estimated_condition_V"] =
+      report["estimated_norm_V"].get<double>() * report["estimated_norm_W"].get<double>();
+}
+
+void check_block_size(Index block_size, const SpectralOptions& options) {
+  if (block_size > options.max_block_size)
+    throw NumericalError("decoupled integrator: " + std::to_string(block_size) +
+                         " eigenvalues are defective or ill-conditioned (condition above " +
+                         number(options.max_eigenvalue_condition) +
+                         "); the exact block integration is limited to " +
+                         std::to_string(options.max_block_size) +
+                         " (DecoupledOptions::max_exact_block_size). Raise the limits or use Newmark / "
+                         "Dormand-Prince");
+}
+
+double largest(double a, const nlohmann::json& b) {
+  return b.is_number() ? std::max(a, b.get<double>()) : std::numeric_limits<double>::infinity();
+}
+
+// Diagnostics of a direct sum (4.2a): counts add up, conditions and residuals take the worst block (the
+// eigen-residual rescaled to the largest spectral radius), cond(V) = max ||V_b|| max ||W_b|| exactly for
+// block-diagonal V and W.
+nlohmann::json merged_diagnostics(const std::vector<StateSpaceBasis>& parts, Index state_size) {
+  nlohmann::json merged = parts.front().diagnostics();
+  merged["state_size"] = state_size;
+  merged["uncoupled_blocks"] = nlohmann::json::array();
+  double radius = 0, condition = 0, decoupled_condition = 0, residual = 0, rank_gap = 0, projector = 0;
+  double biorthogonality = 0, scaled_eigen = 0, norm_v = 0, norm_w = 0;
+  Index decoupled = 0, block_size = 0;
+  nlohmann::json counts = nlohmann::json::object(), clusters = nlohmann::json::array();
+  for (const StateSpaceBasis& part : parts) {
+    const nlohmann::json& d = part.diagnostics();
+    merged["uncoupled_blocks"].push_back(d["state_size"]);
+    decoupled += d["decoupled_coordinates"].get<Index>();
+    for (const auto& [kind, count] : d["eigenvalues"].items())
+      counts[kind] = counts.value(kind, Index{0}) + count.get<Index>();
+    const double part_radius = d["spectral_radius"].get<double>();
+    radius = std::max(radius, part_radius);
+    condition = largest(condition, d["max_eigenvalue_condition"]);
+    decoupled_condition = largest(decoupled_condition, d["max_decoupled_eigenvalue_condition"]);
+    for (const auto& cluster : d["clusters"]) clusters.push_back(cluster);
+    block_size += d["exact_block"]["size"].get<Index>();
+    residual = std::max(residual, d["exact_block"]["residual"].get<double>());
+    rank_gap = std::max(rank_gap, d["exact_block"]["rank_gap"].get<double>());
+    projector = std::max(projector, d["exact_block"]["projector_norm"].get<double>());
+    biorthogonality = largest(biorthogonality, d["biorthogonality_residual"]);
+    scaled_eigen = largest(scaled_eigen, d["eigen_residual"].get<double>() * part_radius);
+    norm_v = largest(norm_v, d["estimated_norm_V"]);
+    norm_w = largest(norm_w, d["estimated_norm_W"]);
+  }
+  merged["decoupled_coordinates"] = decoupled;
+  merged["eigenvalues"] = counts;
+  merged["spectral_radius"] = radius;
+  merged["max_eigenvalue_condition"] = json_number(condition);
+  merged["max_decoupled_eigenvalue_condition"] = decoupled_condition;
+  merged["clusters"] = clusters;
+  merged["exact_block"] = {
+      {"size", block_size}, {"residual", residual}, {"rank_gap", rank_gap}, {"projector_norm", projector}};
+  merged["biorthogonality_residual"] = biorthogonality;
+  merged["eigen_residual"] = radius > 0 ? scaled_eigen / radius : scaled_eigen;
+  merged["estimated_norm_V"] = norm_v;
+  merged["estimated_norm_W"] = norm_w;
+  merged["estimated_condition_V"] = norm_v * norm_w;
+  return merged;
 }
 
 nlohmann::json eigenvalue_counts(const VectorXcd& spectrum, double spectral_radius, Index defective) {
@@ -362,14 +427,7 @@ StateSpaceBasis::StateSpaceBasis(const MatrixXd& state_matrix, const VectorXd& s
 
   Index block_size = 0;
   for (Index j : split.bad) block_size += e.real[j] ? 1 : 2;
-  if (block_size > options.max_block_size)
-    throw NumericalError("decoupled integrator: " + std::to_string(block_size) +
-                         " eigenvalues are defective or ill-conditioned (condition above " +
-                         number(options.max_eigenvalue_condition) +
-                         "); the exact block integration is limited to " +
-                         std::to_string(options.max_block_size) +
-                         " (DecoupledOptions::max_exact_block_size). Raise the limits or use Newmark / "
-                         "Dormand-Prince");
+  check_block_size(block_size, options);
   ExactBlock block;
   if (block_size > 0) {
     block = exact_block(scaled, scaled_right, split.good_left, weights_, block_size);
@@ -416,6 +474,42 @@ StateSpaceBasis::StateSpaceBasis(const MatrixXd& state_matrix, const VectorXd& s
       scaled, basis, rows,
       [&](const VectorXd& z) { return real_dynamics_times(eigenvalues_, pairs, block_matrix_, z); },
       spectral_radius, diagnostics_);
+}
+
+StateSpaceBasis StateSpaceBasis::direct_sum(const std::vector<StateSpaceBasis>& parts,
+                                            const std::vector<std::vector<Index>>& state_coordinates,
+                                            Index state_size, const SpectralOptions& options) {
+  Index k = 0, nb = 0;
+  for (const StateSpaceBasis& part : parts) {
+    k += part.eigenvalues_.size();
+    nb += part.block_matrix_.rows();
+  }
+  check_block_size(nb, options);
+  StateSpaceBasis sum;
+  sum.eigenvalues_.resize(k);
+  sum.weights_.resize(k);
+  sum.right_ = MatrixXcd::Zero(state_size, k);
+  sum.left_ = MatrixXcd::Zero(k, state_size);
+  sum.block_right_ = MatrixXd::Zero(state_size, nb);
+  sum.block_left_ = MatrixXd::Zero(nb, state_size);
+  sum.block_matrix_ = MatrixXd::Zero(nb, nb);
+  Index at = 0, block_at = 0;
+  for (size_t b = 0; b < parts.size(); ++b) {
+    const StateSpaceBasis& part = parts[b];
+    const std::vector<Index>& rows = state_coordinates[b];
+    const Index kb = part.eigenvalues_.size(), nbb = part.block_matrix_.rows();
+    sum.eigenvalues_.segment(at, kb) = part.eigenvalues_;
+    sum.weights_.segment(at, kb) = part.weights_;
+    sum.right_(rows, Eigen::seqN(at, kb)) = part.right_;
+    sum.left_(Eigen::seqN(at, kb), rows) = part.left_;
+    sum.block_right_(rows, Eigen::seqN(block_at, nbb)) = part.block_right_;
+    sum.block_left_(Eigen::seqN(block_at, nbb), rows) = part.block_left_;
+    sum.block_matrix_.block(block_at, block_at, nbb, nbb) = part.block_matrix_;
+    at += kb;
+    block_at += nbb;
+  }
+  sum.diagnostics_ = merged_diagnostics(parts, state_size);
+  return sum;
 }
 
 }  // namespace railmodal::solver

@@ -17,6 +17,7 @@
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 namespace railmodal::solver {
 
@@ -34,6 +35,12 @@ class StateSpaceBasis {
   // ill-conditioned part cannot be integrated as an exact block.
   StateSpaceBasis(const Eigen::MatrixXd& state_matrix, const Eigen::VectorXd& scaling,
                   const SpectralOptions& options);
+  // The basis of a block-diagonal state matrix from the bases of its uncoupled blocks (4.2a): part b
+  // decomposes the rows and columns `state_coordinates[b]` of the state_size x state_size matrix. Throws
+  // NumericalError when the exact blocks together exceed options.max_block_size.
+  static StateSpaceBasis direct_sum(const std::vector<StateSpaceBasis>& parts,
+                                    const std::vector<std::vector<Eigen::Index>>& state_coordinates,
+                                    Eigen::Index state_size, const SpectralOptions& options);
 
   const Eigen::VectorXcd& eigenvalues() const { return eigenvalues_; }   // k kept eigenvalues
   const Eigen::MatrixXcd& right() const { return right_; }               // V: N x k
@@ -46,6 +53,8 @@ class StateSpaceBasis {
   const nlohmann::json& diagnostics() const { return diagnostics_; }
 
  private:
+  StateSpaceBasis() = default;
+
   Eigen::VectorXcd eigenvalues_;
   Eigen::MatrixXcd right_, left_;
   Eigen::ArrayXd weights_;

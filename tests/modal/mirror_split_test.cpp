@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "modal/eigensolver.hpp"
 #include "modal/mirror_split_eigensolver.hpp"
 #include "modal/mirror_symmetry.hpp"
+#include "modal/reduced_model.hpp"
 #include "modal/solid_assembly.hpp"
 
 namespace railmodal::modal {
@@ -194,6 +196,42 @@ TEST(MirrorSplit, ACountInsideAClusterTakesTheWholeCluster) {
   ASSERT_EQ(split.omega.size(), 82);
   EXPECT_NEAR(split.omega(79) * split.omega(79), 40.0, 1e-12);
   EXPECT_NEAR(split.omega(81) * split.omega(81), 50.0, 1e-12);
+}
+
+// Eq. 2.7b: the split's modes give reduced operators with exact zeros between the classes, where the
+// projection's own round-off was (checked below 1e-13 of the largest entry before it is dropped); the whole
+// model's modes, each only nearly of one class, keep the projection as computed.
+TEST(MirrorSplit, ProjectionOnTheClassesIsExactlyBlockDiagonal) {
+  const EigenPairs split = split_modes({.count = 60, .max_frequency_hz = {}}, false);
+  const std::optional<Eigen::VectorXi> parity = mode_parities(*rail().mirror, split.shapes, 1e-12);
+  ASSERT_TRUE(parity.has_value());
+  const ReducedModel model = project(rail(), split, Eigen::VectorXd::Zero(60));
+  const Eigen::MatrixXd raw_g = project_sparse(rail().G, split.shapes);
+  int across = 0;
+  for (Eigen::Index j = 0; j < 60; ++j)
+    for (Eigen::Index i = 0; i < 60; ++i) {
+      if ((*parity)(i) == (*parity)(j)) {
+        EXPECT_EQ(model.G(i, j), raw_g(i, j));
+        continue;
+      }
+      ++across;
+      EXPECT_LE(std::abs(raw_g(i, j)), 1e-13 * raw_g.cwiseAbs().maxCoeff());
+      for (const Eigen::MatrixXd* reduced : {&model.G, &model.A, &model.Cw, &model.Kcw})
+        EXPECT_EQ((*reduced)(i, j), 0.0) << "entry " << i << ", " << j;
+    }
+  EXPECT_GT(across, 0);
+  const EigenPairs whole = whole_modes({.count = 60, .max_frequency_hz = {}});
+  EXPECT_FALSE(mode_parities(*rail().mirror, whole.shapes, 1e-12).has_value());
+}
+
+// An operator that the reflection changes couples the classes: the projection says so instead of
+// dropping the coupling.
+TEST(MirrorSplit, ProjectionRejectsAnOperatorTheMirrorChanges) {
+  const EigenPairs split = split_modes({.count = 20, .max_frequency_hz = {}}, false);
+  FeModel fe = rail();
+  const Eigen::Index i = off_plane_dof();
+  fe.A.coeffRef(i, i) *= 2.0;  // one node convects more than its image
+  EXPECT_THROW(project(fe, split, Eigen::VectorXd::Zero(20)), NumericalError);
 }
 
 TEST(MirrorSplit, RejectsAMatrixTheMirrorChanges) {

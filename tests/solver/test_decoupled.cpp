@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <vector>
 
@@ -194,6 +195,26 @@ TEST(DecoupledRigidBody, FreeMassUnderConstantLoadIsExact) {
   const auto& d = r.diagnostics;
   EXPECT_EQ(d["eigenvalues"]["zero"], 2) << d.dump(2);
   EXPECT_EQ(d["eigenvalues"]["defective"], 2);
+  EXPECT_EQ(d["exact_block"]["size"], 2);
+  EXPECT_EQ(d["decoupled_coordinates"], 1);
+}
+
+// The same free mass beside the oscillator without the rotation: two uncoupled blocks (4.2a), the free
+// mass's Jordan block the exact block of the first, placed by the direct sum beside the second's pair.
+TEST(DecoupledRigidBody, FreeMassBesideAnUncoupledOscillatorIsExact) {
+  const Oscillator oscillator{two_pi * 6.0, 0.1};
+  const MatrixXd k = (VectorXd(2) << 0.0, oscillator.omega * oscillator.omega).finished().asDiagonal();
+  const MatrixXd c = (VectorXd(2) << 0.0, 2.0 * oscillator.zeta * oscillator.omega).finished().asDiagonal();
+  const DenseSecondOrderSystem system(MatrixXd(), c, k, MatrixXd::Ones(2, 1), MatrixXd::Identity(2, 2));
+  const double force = 5.0;
+  const auto r = integrate_decoupled(system, test::ramp_load(force, 0.0), sdof_grid, {});
+  EXPECT_LT(test::max_relative_error(r, 0, [&](double t) { return force * t * t / 2.0; }), exact_tolerance);
+  EXPECT_LT(test::max_relative_error(
+                r, 1, [&](double t) { return test::ramp_response(oscillator, force, 0.0, t); }),
+            exact_tolerance);
+  const auto& d = r.diagnostics;
+  EXPECT_EQ(d["uncoupled_blocks"], nlohmann::json({2, 2})) << d.dump(2);
+  EXPECT_EQ(d["eigenvalues"]["zero"], 2);
   EXPECT_EQ(d["exact_block"]["size"], 2);
   EXPECT_EQ(d["decoupled_coordinates"], 1);
 }

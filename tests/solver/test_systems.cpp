@@ -3,6 +3,9 @@
 // errors and the discrepancy measure.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+#include <vector>
+
 #include "common/error.hpp"
 #include "solver/integrators.hpp"
 #include "solver_test_support.hpp"
@@ -73,6 +76,78 @@ TEST(SparseSystem, MatchesDenseSystemForAllSchemes) {
       EXPECT_LT(discrepancy(test::output_series(a, row), test::output_series(b, row)), 1e-10)
           << name << " output " << row;
   }
+}
+
+// Two coupled chains (8 and 4 DOFs: mass, damping and stiffness couplings inside each) whose coordinates
+// are interleaved by a permutation, as a rail's even and odd modes are in frequency order (4.2a).
+struct DirectSum {
+  ChainMatrices matrices;
+  std::vector<Index> first, second;  // the coordinates of each chain, ascending
+};
+
+DirectSum interleaved_chains() {
+  const ChainMatrices a = chain(8), b = chain(4);
+  const std::vector<Index> first = {0, 1, 3, 4, 6, 7, 9, 10}, second = {2, 5, 8, 11};
+  const auto place = [](const SparseMatrixD& block, const std::vector<Index>& at, MatrixXd& whole) {
+    whole(at, at) = MatrixXd(block);
+  };
+  MatrixXd mass = MatrixXd::Zero(12, 12), damping = mass, stiffness = mass;
+  place(a.mass, first, mass);
+  place(b.mass, second, mass);
+  place(a.damping, first, damping);
+  place(0.5 * b.damping, second, damping);
+  place(a.stiffness, first, stiffness);
+  place(3.0 * b.stiffness, second, stiffness);
+  DirectSum sum{{mass.sparseView(), damping.sparseView(), stiffness.sparseView(),
+                 test::random_matrix(12, 2, 44), test::random_matrix(3, 12, 45)},
+                first,
+                second};
+  return sum;
+}
+
+// The dense system finds the two chains from the exact zeros; stepped block by block (two dgeev's, Newmark's
+// per-block H_b of (4.16a)), every scheme agrees with the sparse realisation of the same matrices, which
+// decomposes and factorises the whole (one block): an identity between two formulations, to the rounding
+// of the factorisations as in MatchesDenseSystemForAllSchemes.
+TEST(UncoupledBlocks, BlockByBlockMatchesTheWholeSystemForAllSchemes) {
+  const DirectSum sum = interleaved_chains();
+  const auto& m = sum.matrices;
+  const SparseSecondOrderSystem whole(m.mass, m.damping, m.stiffness, m.load, m.outputs);
+  const DenseSecondOrderSystem blocks(MatrixXd(m.mass), MatrixXd(m.damping), MatrixXd(m.stiffness), m.load,
+                                      m.outputs);
+  ASSERT_EQ(whole.uncoupled_blocks().size(), 1u);
+  const UncoupledBlocks found = blocks.uncoupled_blocks();
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0], sum.first);
+  EXPECT_EQ(found[1], sum.second);
+  EXPECT_LT((whole.state_matrix() - blocks.state_matrix()).norm(), 1e-12 * whole.state_matrix().norm());
+  const TimeGrid grid{0.5, 1e-3, 5e-3};
+  const InitialState initial{test::random_matrix(12, 1, 46), test::random_matrix(12, 1, 47)};
+  const auto decoupled = integrate_decoupled(blocks, chain_load, grid, {}, initial);
+  EXPECT_EQ(decoupled.diagnostics["uncoupled_blocks"], nlohmann::json({16, 8}))
+      << decoupled.diagnostics.dump(2);
+  EXPECT_EQ(decoupled.diagnostics["decoupled_coordinates"], 12);
+  EXPECT_LT(decoupled.diagnostics["biorthogonality_residual"].get<double>(), 1e-12);
+  const std::vector<std::pair<IntegrationResult, IntegrationResult>> runs = {
+      {integrate_decoupled(whole, chain_load, grid, {}, initial), decoupled},
+      {integrate_newmark(whole, chain_load, grid, initial),
+       integrate_newmark(blocks, chain_load, grid, initial)},
+      {integrate_dormand_prince(whole, chain_load, grid, {}, initial),
+       integrate_dormand_prince(blocks, chain_load, grid, {}, initial)}};
+  for (const auto& [reference, blockwise] : runs)
+    for (Index row = 0; row < 3; ++row)
+      EXPECT_LT(discrepancy(test::output_series(blockwise, row), test::output_series(reference, row)), 1e-10)
+          << reference.diagnostics["scheme"] << " output " << row;
+}
+
+// A coupling entry of round-off size is still a coupling: only exact zeros split the system.
+TEST(UncoupledBlocks, ATinyCouplingJoinsTheBlocks) {
+  const DirectSum sum = interleaved_chains();
+  MatrixXd stiffness(sum.matrices.stiffness);
+  stiffness(0, 2) = 1e-300;
+  const DenseSecondOrderSystem joined(MatrixXd(sum.matrices.mass), MatrixXd(sum.matrices.damping), stiffness,
+                                      sum.matrices.load, sum.matrices.outputs);
+  EXPECT_EQ(joined.uncoupled_blocks().size(), 1u);
 }
 
 TEST(SparseSystem, RejectsIndefiniteMass) {
