@@ -42,7 +42,7 @@ std::optional<Eigen::VectorXi> mode_parities(const MirrorMap& mirror, const Eige
                                              double tolerance);
 
 // Sets to exactly zero the entries of a projected operator ΦᵀXΦ between an even and an odd mode (zero in
-// exact arithmetic for an X that commutes with R, eq. 2.7b), after checking that they are at round-off:
+// exact arithmetic for an X that commutes with R, eq. 2.7e), after checking that they are at round-off:
 // NumericalError naming `what` when one exceeds `tolerance` times the largest entry.
 void separate_classes(Eigen::MatrixXd& projected, const Eigen::VectorXi& parity, double tolerance,
                       const std::string& what);

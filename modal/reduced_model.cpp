@@ -61,7 +61,7 @@ ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::Ve
                      rows_at(phi, fe.output_dofs),
                      fe.contact_dofs,
                      fe.output_dofs};
-  // Eq. 2.7b: modes of the mirror classes (φ = T_c ψ is exactly even or odd) decouple G̃, Ã, C̃w, K̃cw
+  // Eq. 2.7e: modes of the mirror classes (φ = T_c ψ is exactly even or odd) decouple G̃, Ã, C̃w, K̃cw
   // exactly; the round-off between the classes is dropped so the solver sees the two blocks
   // (docs/integrators.md (4.2a)). Mixed modes of a whole-model solve keep the matrices as they are.
   constexpr double pure_class = 1e-12;  // φ = T_c ψ: its pairs are equal or opposite to the last bit

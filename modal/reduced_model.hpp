@@ -37,7 +37,7 @@ struct ReducedModel {
   ReducedModel leading(Eigen::Index m) const;
 };
 
-// Projection of the FE matrices on the modes (eq. 2.7), the mirror classes exactly decoupled (eq. 2.7b);
+// Projection of the FE matrices on the modes (eq. 2.7), the mirror classes exactly decoupled (eq. 2.7e);
 // `zeta` one per mode.
 ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta);
 

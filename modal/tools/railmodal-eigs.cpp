@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
     railmodal::log::info("checked the residuals and M-orthonormality in ", clock.lap(), " s");
 
     // 5. Project the moving-frame and bed matrices on the modes (eq. 2.7); the modes of a mirror split give
-    //    matrices with exact zeros between the classes (eq. 2.7b), which the solver steps block by block.
+    //    matrices with exact zeros between the classes (eq. 2.7e), which the solver steps block by block.
     const railmodal::modal::ReducedModel model =
         railmodal::modal::project(fe, pairs, Eigen::VectorXd::Constant(pairs.omega.size(), modal_damping));
     railmodal::log::info("projected G, A, Cw, Kcw in ", clock.lap(), " s");

@@ -198,7 +198,7 @@ TEST(MirrorSplit, ACountInsideAClusterTakesTheWholeCluster) {
   EXPECT_NEAR(split.omega(81) * split.omega(81), 50.0, 1e-12);
 }
 
-// Eq. 2.7b: the split's modes give reduced operators with exact zeros between the classes, where the
+// Eq. 2.7e: the split's modes give reduced operators with exact zeros between the classes, where the
 // projection's own round-off was (checked below 1e-13 of the largest entry before it is dropped); the whole
 // model's modes, each only nearly of one class, keep the projection as computed.
 TEST(MirrorSplit, ProjectionOnTheClassesIsExactlyBlockDiagonal) {
