@@ -2,8 +2,10 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version.hpp @ONLY)
 add_library(railmodal_common
   artifact.cpp
+  interrupt.cpp
   hdf5_util.cpp
   log.cpp
+  resources.cpp
   stage_tool.cpp
 )
 target_include_directories(railmodal_common PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -5,6 +5,8 @@
 
 #include <fcntl.h>
 #include <openssl/evp.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -14,11 +16,16 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "common/error.hpp"
 #include "common/hdf5_util.hpp"
+#include "common/interrupt.hpp"
+#include "common/log.hpp"
 #include "common/version.hpp"
 
 namespace railmodal::io {
@@ -56,7 +63,9 @@ void with_context(const std::string& context, Action&& action) {
 
 }  // namespace
 
-std::string sha256_of_file(const std::filesystem::path& path) {
+namespace {
+
+std::string compute_sha256(const std::filesystem::path& path) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), std::fclose);
   if (!file) throw InputError("cannot read input " + quoted(path) + ": " + system_error_text());
   std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> context(EVP_MD_CTX_new(), EVP_MD_CTX_free);
@@ -79,8 +88,75 @@ std::string sha256_of_file(const std::filesystem::path& path) {
   return text;
 }
 
+// What identifies a file's content for the memo of sha256_of_file: device, inode, size, modification time.
+using FileIdentity = std::tuple<dev_t, ino_t, off_t, long long, long long>;
+
+}  // namespace
+
+std::string sha256_of_file(const std::filesystem::path& path) {
+  static std::mutex mutex;
+  static std::map<FileIdentity, std::string> known;
+  struct stat status {};
+  const bool identified = ::stat(path.c_str(), &status) == 0 && S_ISREG(status.st_mode);
+  const FileIdentity identity{status.st_dev, status.st_ino, status.st_size, status.st_mtim.tv_sec,
+                              status.st_mtim.tv_nsec};
+  if (identified) {
+    const std::lock_guard lock(mutex);
+    if (const auto found = known.find(identity); found != known.end()) return found->second;
+  }
+  std::string digest = compute_sha256(path);
+  if (identified) {
+    const std::lock_guard lock(mutex);
+    known.emplace(identity, digest);
+  }
+  return digest;
+}
+
 std::string created_by(const std::string& tool_name) {
   return "railmodal-" + tool_name + " " + project_version;
+}
+
+namespace {
+
+// The pid of ".<name>.tmp-<pid>-<hex>" when `entry` is a temporary of `name`, else 0.
+pid_t temporary_owner(const std::string& entry, const std::string& name) {
+  const std::string prefix = "." + name + ".tmp-";
+  if (entry.compare(0, prefix.size(), prefix) != 0) return 0;
+  const std::size_t dash = entry.find('-', prefix.size());
+  if (dash == std::string::npos || dash == prefix.size() || dash + 1 == entry.size()) return 0;
+  const std::string pid = entry.substr(prefix.size(), dash - prefix.size());
+  const std::string random = entry.substr(dash + 1);
+  const auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+  const auto is_hex = [&](char c) { return is_digit(c) || (c >= 'a' && c <= 'f'); };
+  if (pid.size() > 9 || !std::all_of(pid.begin(), pid.end(), is_digit) ||
+      !std::all_of(random.begin(), random.end(), is_hex))
+    return 0;
+  return static_cast<pid_t>(std::stol(pid));
+}
+
+}  // namespace
+
+void remove_stale_temporaries(const std::filesystem::path& destination) {
+  const std::filesystem::path directory =
+      destination.parent_path().empty() ? std::filesystem::path(".") : destination.parent_path();
+  const std::string name = destination.filename().string();
+  std::error_code error;
+  std::vector<std::pair<std::filesystem::path, pid_t>> stale;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+    const pid_t owner = temporary_owner(entry.path().filename().string(), name);
+    // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: alive, another user's).
+    if (owner > 0 && owner != getpid() && ::kill(owner, 0) != 0 && errno == ESRCH)
+      stale.emplace_back(entry.path(), owner);
+  }
+  for (const auto& [path, owner] : stale) {
+    std::error_code removal;
+    if (std::filesystem::remove(path, removal))
+      log::warn("removed ", quoted(path), ", the unfinished output of process ", owner,
+                " which no longer runs");
+    else if (removal)
+      log::warn("cannot remove ", quoted(path), ", the unfinished output of process ", owner,
+                " which no longer runs: ", removal.message());
+  }
 }
 
 void check_destination(const std::filesystem::path& destination, Overwrite overwrite) {
@@ -91,6 +167,7 @@ void check_destination(const std::filesystem::path& destination, Overwrite overw
                      " does not exist");
   if (std::filesystem::is_directory(destination))
     throw InputError("cannot write " + quoted(destination) + ": it is a directory");
+  remove_stale_temporaries(destination);
   if (overwrite == Overwrite::refuse && std::filesystem::exists(destination))
     throw destination_exists(destination);
 }
@@ -196,6 +273,7 @@ struct ArtifactWriter::Impl {
   std::filesystem::path temporary;
   Overwrite overwrite;
   Handle file;
+  interrupt::TemporaryFile registration;  // removed by the signal handlers until committed or removed here
   bool committed = false;
 
   ~Impl() {
@@ -216,6 +294,7 @@ struct ArtifactWriter::Impl {
   void create_file() {
     h5::silence_errors();
     temporary = temporary_name(destination);
+    registration = interrupt::TemporaryFile(temporary);  // before the file exists: no window for a signal
     Handle access = h5::checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, context(""));
     // Strong close: commit()'s H5Fclose really closes the file, even were an object handle left open.
     h5::check(H5Pset_fclose_degree(access.get(), H5F_CLOSE_STRONG), context(""));
@@ -296,6 +375,7 @@ struct ArtifactWriter::Impl {
     fsync_path(temporary, O_RDONLY);
     move_into_place(temporary, destination, overwrite);
     committed = true;
+    registration.release();
     // Makes the rename itself durable; the artifact is complete either way.
     try {
       fsync_path(destination.parent_path().empty() ? "." : destination.parent_path(), O_RDONLY | O_DIRECTORY);

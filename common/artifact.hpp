@@ -16,7 +16,8 @@
 // Writes are atomic: the writer fills a temporary file
 // ".<name>.tmp-<pid>-<random>" in the destination directory and commit()
 // closes, fsyncs and renames it over the destination; a writer destroyed
-// without commit() removes its temporary file.
+// without commit() removes its temporary file, and so do the signal handlers
+// of a stage tool (common/interrupt.hpp) on SIGINT, SIGTERM and SIGHUP.
 //
 // Errors: a bad input file or dataset is an InputError naming file and
 // dataset; a failure of HDF5 while writing is a std::runtime_error naming the
@@ -49,7 +50,9 @@ struct ArtifactHeader {
   std::vector<InputRecord> inputs;
 };
 
-// SHA-256 of a file's bytes, lower-case hex. Throws InputError if unreadable.
+// SHA-256 of a file's bytes, lower-case hex. Throws InputError if unreadable. Memoised per process by
+// the file's device, inode, size and modification time: a tool that checks an input's hash and then
+// records it among its artifact's inputs reads the file once.
 std::string sha256_of_file(const std::filesystem::path& path);
 
 // "railmodal-<tool> <project version>"
@@ -60,8 +63,14 @@ enum class Overwrite { refuse, replace };
 // Throws InputError when `destination` cannot become an artifact: its
 // directory is missing, it is a directory, or it exists and `overwrite` is
 // refuse. The writer calls it; a tool may call it before long work to fail
-// early.
+// early. It also calls remove_stale_temporaries(destination).
 void check_destination(const std::filesystem::path& destination, Overwrite overwrite);
+
+// Removes the temporary files ".<name>.tmp-<pid>-<random>" of `destination` (in its directory) whose
+// process no longer runs (kill(pid, 0) fails with ESRCH: a SIGKILL, a crash, a power cut), with a warning
+// naming each, or naming it when it cannot be removed; those of live processes stay. The pid is looked up
+// on this machine: a directory shared between hosts must not see two of them write one artifact at once.
+void remove_stale_temporaries(const std::filesystem::path& destination);
 
 class ArtifactWriter {
  public:

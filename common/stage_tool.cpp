@@ -1,9 +1,11 @@
 #include "common/stage_tool.hpp"
 
 #include <iostream>
+#include <new>
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/interrupt.hpp"
 #include "common/log.hpp"
 
 namespace railmodal {
@@ -57,9 +59,13 @@ int StageTool::run(int argc, char** argv, const std::function<void()>& body) {
   }
   log::set_quiet(quiet_);
   if (!quiet_) echo_options();
+  interrupt::install_handlers();
   try {
     body();
     return exit_ok;
+  } catch (const std::bad_alloc&) {
+    log::error("out of memory while ", step_.empty() ? "running" : step_);
+    return exit_failure;
   } catch (const InputError& e) {
     log::error(e.what());
     return exit_input_error;

@@ -29,6 +29,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/artifact.hpp"
@@ -53,8 +54,14 @@ class StageTool {
   // --quiet), runs `body` and returns the exit status. Errors end in the one
   // line "railmodal-<tool>: error: <message>" on stderr and exit_input_error
   // (bad options, InputError), exit_numerical_error (NumericalError) or
-  // exit_failure (any other exception). --help and --version return exit_ok.
+  // exit_failure (any other exception; std::bad_alloc as "out of memory while
+  // <step>", see step()). --help and --version return exit_ok. Installs the
+  // signal handlers of common/interrupt.hpp before `body`: SIGINT, SIGTERM or
+  // SIGHUP leave no temporary artifact file and no child process behind.
   int run(int argc, char** argv, const std::function<void()>& body);
+
+  // What the body is doing now, for the out-of-memory report: step("reading the modes").
+  void step(std::string what) { step_ = std::move(what); }
 
   // --- after parsing (inside body) ---
   const std::string& name() const { return name_; }
@@ -76,6 +83,7 @@ class StageTool {
 
   std::string name_;
   CLI::App app_;
+  std::string step_;
   bool overwrite_ = false;
   bool quiet_ = false;
   const CLI::Option* overwrite_option_ = nullptr;

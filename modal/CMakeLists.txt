@@ -3,6 +3,7 @@
 add_library(railmodal_modal
   beam_element.cpp
   blas.cpp
+  critical_speed.cpp
   block_lanczos.cpp
   eigensolver.cpp
   slicing_eigensolver.cpp

@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +21,7 @@
 #include <utility>
 
 #include "common/error.hpp"
+#include "common/interrupt.hpp"
 #include "common/log.hpp"
 #include "modal/blas.hpp"
 #include "modal/shifted_pencil.hpp"
@@ -121,9 +123,14 @@ std::array<EigenPairs, 2> solve_classes(bool concurrent, Index odd_rows, Index o
   }
   SharedPairs odd(odd_rows, odd_count);
   std::cerr.flush();
+  const pid_t parent = getpid();
   const pid_t child = fork();
   if (child < 0) throw NumericalError("mirror split: fork failed (no second process for the odd class)");
   if (child == 0) {
+    // The child ends with its parent, whatever ends the parent (SIGKILL included): the kernel sends it
+    // SIGKILL when the parent dies; a parent that died before prctl() shows as another parent.
+    interrupt::forget_inherited();
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) std::_Exit(1);
     try {
       const blas::SerialKernels serial;
       odd.store(solve(1));
@@ -134,6 +141,8 @@ std::array<EigenPairs, 2> solve_classes(bool concurrent, Index odd_rows, Index o
     }
     std::_Exit(0);  // no destructors or atexit handlers of the parent's state
   }
+  // The parent's SIGINT/SIGTERM/SIGHUP handlers SIGKILL the child before the parent ends.
+  interrupt::ChildProcess registered_child(child);
   std::exception_ptr even_failure;
   try {
     const blas::SerialKernels serial;
@@ -145,6 +154,7 @@ std::array<EigenPairs, 2> solve_classes(bool concurrent, Index odd_rows, Index o
   int status = 0;
   while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
+  registered_child.release();  // reaped: its pid may be another process's from now on
   if (even_failure) std::rethrow_exception(even_failure);
   if (!WIFEXITED(status)) {
     throw NumericalError(log::cat("mirror split: the odd class's process ended by signal ", WTERMSIG(status),

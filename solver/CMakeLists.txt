@@ -15,6 +15,7 @@ add_library(railmodal_solver
   discrepancy.cpp
   roughness.cpp
   uniform_series.cpp
+  run_size.cpp
 )
 target_include_directories(railmodal_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railmodal_solver PUBLIC railmodal_common

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/error.hpp"
+#include "solver/static_chain.hpp"
 
 namespace railmodal::solver {
 namespace {
@@ -55,8 +56,10 @@ std::unique_ptr<SecondOrderSystem> modal_system(const modal::ReducedModel& model
 }
 
 modal::StaticCorrection correction_for(const std::filesystem::path& static_file,
+                                       const std::filesystem::path& modes_file,
                                        const modal::ReducedModel& model, double speed) {
   const std::string file = static_file.string();
+  require_static_of_modes(static_file, modes_file);
   const modal::StaticCorrection correction = modal::read_static_correction(static_file);
   // The correction depends on V through K_eq(V) and K~(V): it must be the scenario's speed (to the
   // digits a scenario file carries).

@@ -28,10 +28,12 @@ std::unique_ptr<SecondOrderSystem> modal_system(const modal::ReducedModel& model
                                                 const modal::StaticCorrection* correction,
                                                 const VectorXd& load_direction = {});
 
-// The static correction of `static_file` for the model's m modes at `speed`: as stored when it was made
-// for m modes, else re-derived for m from its m-independent physical flexibility (eq. 5.3, no new static
-// solve). InputError naming the file for another speed or other loaded/output DOFs.
+// The static correction of `static_file` for the model's m modes (read from `modes_file`) at `speed`: as
+// stored when it was made for m modes, else re-derived for m from its m-independent physical flexibility
+// (eq. 5.3, no new static solve). InputError naming the file when it was computed from other modes
+// (require_static_of_modes, solver/static_chain.hpp), at another speed or for other loaded/output DOFs.
 modal::StaticCorrection correction_for(const std::filesystem::path& static_file,
+                                       const std::filesystem::path& modes_file,
                                        const modal::ReducedModel& model, double speed);
 
 }  // namespace railmodal::solver

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
     railmodal::io::check_destination(out_path, tool.overwrite());
 
     // 3. The uniform cyclic mesh and its output nodes.
+    tool.step("meshing the beam");
     railmodal::mesher::BeamMesh mesh = railmodal::mesher::uniform_cyclic_mesh(length, elements);
     mesh.output_nodes = railmodal::mesher::nearest_nodes(mesh, output_x);
     for (Eigen::Index i = 0; i < mesh.output_nodes.size(); ++i) {
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
     }
 
     // 4. Write the artifact.
+    tool.step("writing " + out_path);
     auto out = tool.create_artifact(out_path, railmodal::mesher::kBeamMeshSchema,
                                     railmodal::mesher::kBeamMeshSchemaVersion, {});
     railmodal::mesher::write_beam_mesh(mesh, out);

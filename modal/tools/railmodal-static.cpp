@@ -12,12 +12,15 @@
 // K_eq (non-symmetric) is factorised once by UMFPACK. The identity "modal +
 // correction = physical static solution at the loaded DOFs" (eq. 5.2) is
 // checked and its relative error stored. The modes must have been computed
-// from this FE artifact (its SHA-256 among their inputs). Writes
-// railmodal.static (docs/artifacts.md).
+// from this FE artifact (its SHA-256 among their inputs). A speed above the
+// model's lowest critical speed is refused unless --allow-supercritical.
+// Writes railmodal.static (docs/artifacts.md).
 #include <string>
 
+#include "common/error.hpp"
 #include "common/log.hpp"
 #include "common/stage_tool.hpp"
+#include "modal/critical_speed.hpp"
 #include "modal/fe_model.hpp"
 #include "modal/reduced_model.hpp"
 #include "modal/static_correction.hpp"
@@ -48,7 +51,10 @@ int main(int argc, char** argv) {
   tool.app()
       .add_option("-m,--modes", modes, "number of modes kept (leading modes of --modes-file)")
       ->required();
+  bool allow_supercritical = false;
   tool.app().add_option("-V,--speed", speed, "vehicle speed V (m/s)")->required();
+  tool.app().add_flag("--allow-supercritical", allow_supercritical,
+                      "compute the correction (with a warning) above the model's lowest critical speed");
   tool.app().add_option("-o,--out", out_path, "static correction artifact to write (railmodal.static)");
 
   return tool.run(argc, argv, [&] {
@@ -59,6 +65,21 @@ int main(int argc, char** argv) {
     railmodal::modal::require_modes_of(modes_path, fe_path);
     const railmodal::modal::FeModel fe = railmodal::modal::read_fe_model(fe_path);
     const railmodal::modal::ReducedModel model = railmodal::modal::read_reduced_model(modes_path, modes);
+
+    // The speed against the critical speeds of the undamped model (the inertia of K + Kw − V²A, see
+    // modal/critical_speed.hpp): above the lowest one the steady state the correction stands for is no
+    // longer the quasi-static response of the discarded modes (K̃ indefinite, waves radiate), so it is
+    // refused unless asked for.
+    const railmodal::modal::CriticalSpeedCheck critical = railmodal::modal::check_critical_speed(fe, speed);
+    if (critical.supercritical()) {
+      const std::string above = railmodal::log::cat(
+          "--speed ", speed, " m/s is above the lowest critical speed of the undamped model ", fe_path,
+          ", between ", critical.lowest_low, " and ", critical.lowest_high, " m/s (", *critical.below,
+          " critical speeds below V: K + Kw - V^2 A is indefinite)");
+      if (!allow_supercritical)
+        throw railmodal::InputError(above + "; give --allow-supercritical to compute the correction anyway");
+      railmodal::log::warn(above, "; computing the correction as asked (--allow-supercritical)");
+    }
 
     // 3. R = K_eq⁻¹B − Φ K̃⁻¹ ΦᵀB at the loaded and output DOFs (eq. 5.1).
     const railmodal::modal::StaticCorrection correction =

@@ -1,5 +1,5 @@
 # The railmodal-solve stage: scenario files, systems built from the modal artifacts, result artifacts.
-target_sources(railmodal_solver PRIVATE ../scenario.cpp ../model_systems.cpp ../result_artifact.cpp
+target_sources(railmodal_solver PRIVATE ../scenario.cpp ../model_systems.cpp ../static_chain.cpp ../result_artifact.cpp
   ../contact_force_artifact.cpp)
 target_link_libraries(railmodal_solver PUBLIC railmodal_modal PRIVATE tomlplusplus::tomlplusplus)
 add_executable(railmodal-solve railmodal-solve.cpp)

@@ -26,6 +26,7 @@
 #include "solver/contact_force_artifact.hpp"
 #include "solver/model_systems.hpp"
 #include "solver/roughness.hpp"
+#include "solver/run_size.hpp"
 
 using namespace railmodal;
 
@@ -68,13 +69,18 @@ int main(int argc, char** argv) {
                                              ? solver::HertzContact(hertz_constant)
                                              : solver::HertzContact(radii, youngs_modulus, poisson);
 
+    // The run's steps and the memory of its six series, checked before anything is read or allocated.
+    solver::require_feasible(solver::run_size(duration, step, step, 6.0 * sizeof(double)),
+                             "--duration / --time-step", "raise --time-step or shorten --duration");
+
     // 2. The rail at V: m modes, the load a unit downward force at the contact node's vertical DOF.
+    tool.step("reading the modes");
     const Eigen::Index kept = modes > 0 ? modes : modal::stored_mode_count(modes_file);
     const modal::ReducedModel model = modal::read_reduced_model(modes_file, kept);
     std::optional<modal::StaticCorrection> correction;
     std::vector<std::filesystem::path> inputs{modes_file, roughness_file};
     if (!static_file.empty()) {
-      correction = solver::correction_for(static_file, model, speed);
+      correction = solver::correction_for(static_file, modes_file, model, speed);
       inputs.push_back(static_file);
     }
     const Eigen::Index vertical = model.contact_dofs.size() - 1;
@@ -83,12 +89,14 @@ int main(int argc, char** argv) {
     const auto rail = solver::modal_system(model, speed, correction ? &*correction : nullptr, downward);
 
     // 3. Roll over the roughness r(V t) from the static equilibrium.
+    tool.step("rolling the wheel over the roughness");
     const solver::UniformSeries roughness = solver::read_sampled_roughness(roughness_file);
     const auto under_contact = [&](double t) { return roughness.at(speed * t); };
     const solver::InteractionResult result =
         solver::simulate_wheel_on_rail(*rail, vertical, contact, wheel, under_contact, duration, step);
 
     // 4. Write the series with its summary.
+    tool.step("writing " + output_file);
     auto out = tool.create_artifact(output_file, solver::contact_force_schema,
                                     solver::contact_force_schema_version, inputs);
     solver::write_contact_force(out, result, wheel, contact.hertz_constant(), speed);

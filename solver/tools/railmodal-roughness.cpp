@@ -12,11 +12,13 @@
 // Δx = --dx or V·Δt (then r(V t_i) is sample i mod N). A third-octave re-analysis of the sampled profile
 // checks the band levels; an optional contact filter (the Hertz-pressure average over a patch of length 2a)
 // shapes the profile the contact sees. Writes railmodal.roughness (docs/artifacts.md).
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "common/resources.hpp"
 #include "common/stage_tool.hpp"
 #include "solver/roughness.hpp"
 
@@ -26,6 +28,22 @@ namespace {
 
 void require_positive(const std::string& option, double value) {
   if (!(value > 0)) throw InputError(log::cat(option, " ", value, ": must be positive"));
+}
+
+// The profile's samples L/Δx and harmonics (about L times the top band's upper edge) in memory, before
+// anything is synthesised: per sample the profile, the unfiltered copy and the complex FFT buffers of
+// synthesis and re-analysis (~80 B), per harmonic its number, amplitude, phase and wavenumber (~40 B).
+void require_feasible_sampling(double length, double dx, const solver::BandSpectrum& target,
+                               const std::string& options) {
+  const double samples = length / dx;
+  const int top_band = target.bands.empty() ? 0 : *std::max_element(target.bands.begin(), target.bands.end());
+  const double harmonics = length * solver::band_centre(top_band) * std::pow(10.0, 0.05);
+  const double bytes = 80.0 * samples + 40.0 * harmonics, memory = usable_memory_bytes();
+  if (bytes <= memory) return;
+  throw InputError(log::cat(options, ": the profile would have ", format_count(samples), " samples and ",
+                            format_count(harmonics), " harmonics, ", format_bytes(bytes),
+                            " of memory (this machine's ", format_bytes(memory),
+                            "); raise the spacing or shorten --length"));
 }
 
 }  // namespace
@@ -77,6 +95,8 @@ int main(int argc, char** argv) {
     if (dx_option->count() == 0 && speed_option->count() == 0)
       throw InputError("give the sample spacing: --dx, or --speed and --time-step");
     const double requested_dx = dx_option->count() ? dx : speed * time_step;
+    require_feasible_sampling(length, requested_dx, target,
+                              dx_option->count() ? "--length / --dx" : "--length / (--speed × --time-step)");
     const auto samples = static_cast<Eigen::Index>(std::llround(length / requested_dx));
     if (samples < 2)
       throw InputError(log::cat("--dx ", requested_dx, " m: not below the length ", length, " m"));
@@ -86,6 +106,7 @@ int main(int argc, char** argv) {
                 " m (", samples, " samples)");
 
     // 4. Synthesis: every harmonic n/L inside the target bands, random phases from the seed.
+    tool.step("synthesising the profile");
     solver::RoughnessSeries series;
     try {
       series = solver::synthesise_roughness(target, length, static_cast<std::uint64_t>(seed));
@@ -111,6 +132,7 @@ int main(int argc, char** argv) {
     const Eigen::VectorXd profile = filtered ? solver::sample_roughness(series, samples) : unfiltered;
 
     // 7. Write the artifact: the profile and its components, the band table, every option in `parameters`.
+    tool.step("writing " + output_file);
     auto out = tool.create_artifact(
         output_file, solver::roughness_schema, solver::roughness_schema_version,
         from_file ? std::vector<std::filesystem::path>{spectrum_name} : std::vector<std::filesystem::path>{});

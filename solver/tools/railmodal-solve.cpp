@@ -28,6 +28,7 @@
 #include "solver/integrators.hpp"
 #include "solver/model_systems.hpp"
 #include "solver/result_artifact.hpp"
+#include "solver/run_size.hpp"
 #include "solver/scenario.hpp"
 
 using namespace railmodal;
@@ -77,6 +78,16 @@ int main(int argc, char** argv) {
     solver::RunDescription run;
     std::unique_ptr<solver::SecondOrderSystem> system;
     std::vector<std::filesystem::path> inputs{scenario_file};
+    // The run's steps and the memory of its samples (time and the outputs, with the writer's two copies of
+    // a block of them), checked before anything is built or allocated for them.
+    const auto require_feasible_run = [&](Eigen::Index outputs) {
+      const solver::TimeGrid& grid = scenario.grid;
+      const double step = scheme == "dormand-prince" ? grid.output_interval : grid.step;  // adaptive: samples
+      solver::require_feasible(solver::run_size(grid.t_end, step, grid.output_interval,
+                                                8.0 * (1.0 + 3.0 * static_cast<double>(outputs))),
+                               scenario_file + ": time.end / time.step",
+                               "raise time.step or time.output_interval, or shorten time.end");
+    };
     const auto direction_for = [&](Eigen::Index loaded_dofs) {
       const Eigen::VectorXd direction = solver::load_direction(scenario);
       if (direction.size() != 0 && direction.size() != loaded_dofs)
@@ -85,17 +96,22 @@ int main(int argc, char** argv) {
       return direction;
     };
     if (!fe_file.empty()) {
+      tool.step("reading the FE model");
       const modal::FeModel fe = modal::read_fe_model(fe_file);
+      require_feasible_run(fe.contact_dofs.size() + fe.output_dofs.size());
+      tool.step("building the physical system");
       system = solver::physical_system(fe, scenario.speed, direction_for(fe.contact_dofs.size()));
       run.model = "physical";
       run.contact_outputs = fe.contact_dofs.size();
       inputs.push_back(fe_file);
     } else {
       const Eigen::Index kept = modes > 0 ? modes : modal::stored_mode_count(modes_file);
+      tool.step("reading the modes");
       const modal::ReducedModel model = modal::read_reduced_model(modes_file, kept);
+      require_feasible_run(model.contact_dofs.size() + model.output_dofs.size());
       std::optional<modal::StaticCorrection> correction;
       if (!static_file.empty()) {
-        correction = solver::correction_for(static_file, model, scenario.speed);
+        correction = solver::correction_for(static_file, modes_file, model, scenario.speed);
         inputs.push_back(static_file);
       }
       system = solver::modal_system(model, scenario.speed, correction ? &*correction : nullptr,
@@ -112,6 +128,7 @@ int main(int argc, char** argv) {
                        " entries, the model has " + std::to_string(system->load_count()) + " loaded DOFs");
 
     // 4. Integrate with the chosen scheme from rest.
+    tool.step("integrating with the " + scheme + " scheme");
     const solver::LoadFunction load = solver::make_load(scenario);
     solver::IntegrationResult result;
     if (scheme == "decoupled") {
@@ -131,6 +148,7 @@ int main(int argc, char** argv) {
     }
 
     // 5. Write the result artifact: the scenario and every option land in its parameters.
+    tool.step("writing " + output_file);
     nlohmann::json parameters = tool.parameters();
     parameters["scenario_content"] = solver::to_json(scenario);
     io::ArtifactWriter writer(output_file, solver::result_schema, solver::result_schema_version, tool.name(),
