@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/log.hpp"
 
 namespace railmodal::solver {
 namespace {
@@ -346,6 +347,7 @@ nlohmann::json merged_diagnostics(const std::vector<StateSpaceBasis>& parts, Ind
   nlohmann::json merged = parts.front().diagnostics();
   merged["state_size"] = state_size;
   merged["uncoupled_blocks"] = nlohmann::json::array();
+  merged["seconds"] = nlohmann::json::array();  // each block's phases (they run side by side)
   double radius = 0, condition = 0, decoupled_condition = 0, residual = 0, rank_gap = 0, projector = 0;
   double biorthogonality = 0, scaled_eigen = 0, norm_v = 0, norm_w = 0;
   Index decoupled = 0, block_size = 0;
@@ -353,6 +355,7 @@ nlohmann::json merged_diagnostics(const std::vector<StateSpaceBasis>& parts, Ind
   for (const StateSpaceBasis& part : parts) {
     const nlohmann::json& d = part.diagnostics();
     merged["uncoupled_blocks"].push_back(d["state_size"]);
+    merged["seconds"].push_back(d["seconds"]);
     decoupled += d["decoupled_coordinates"].get<Index>();
     for (const auto& [kind, count] : d["eigenvalues"].items())
       counts[kind] = counts.value(kind, Index{0}) + count.get<Index>();
@@ -412,9 +415,12 @@ StateSpaceBasis::StateSpaceBasis(const MatrixXd& state_matrix, const VectorXd& s
   const Index n = state_matrix.rows();
   if (!state_matrix.allFinite())
     throw InputError("decoupled integrator: the state matrix has non-finite entries");
+  log::Stopwatch clock;
+  nlohmann::json seconds;
   // (4.10): decompose A~ = D A D^-1, where conditioning means something.
   const MatrixXd scaled = scaling.asDiagonal() * state_matrix * scaling.cwiseInverse().asDiagonal();
   const Eigentriplets e = eigentriplets(scaled);
+  seconds["eigen_decomposition"] = clock.lap();
   const double spectral_radius = e.spectrum.cwiseAbs().maxCoeff();
   const Split split = split_by_condition(e, clusters(e, options.cluster_tolerance * spectral_radius),
                                          options.max_eigenvalue_condition);
@@ -453,6 +459,7 @@ StateSpaceBasis::StateSpaceBasis(const MatrixXd& state_matrix, const VectorXd& s
     block.matrix = block.left * (scaled * block.right);
   }
   left_ = complex_rows(rows, weights_, pairs) * scaling.cast<Complex>().asDiagonal();
+  seconds["left_rows"] = clock.lap();
   block_right_ = inverse_scaling.asDiagonal() * block.right;
   block_left_ = block.left * scaling.asDiagonal();
   block_matrix_ = block.matrix;
@@ -474,6 +481,8 @@ StateSpaceBasis::StateSpaceBasis(const MatrixXd& state_matrix, const VectorXd& s
       scaled, basis, rows,
       [&](const VectorXd& z) { return real_dynamics_times(eigenvalues_, pairs, block_matrix_, z); },
       spectral_radius, diagnostics_);
+  seconds["checks"] = clock.lap();
+  diagnostics_["seconds"] = seconds;
 }
 
 StateSpaceBasis StateSpaceBasis::direct_sum(const std::vector<StateSpaceBasis>& parts,
