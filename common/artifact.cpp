@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -83,21 +84,6 @@ std::string created_by(const std::string& tool_name) {
   return "railmodal-" + tool_name + " " + project_version;
 }
 
-void check_destination(const std::filesystem::path& destination, Overwrite overwrite) {
-  const std::filesystem::path directory =
-      destination.parent_path().empty() ? std::filesystem::path(".") : destination.parent_path();
-  if (!std::filesystem::is_directory(directory))
-    throw InputError("cannot write " + quoted(destination) + ": directory " + quoted(directory) +
-                     " does not exist");
-  if (std::filesystem::is_directory(destination))
-    throw InputError("cannot write " + quoted(destination) + ": it is a directory");
-  if (overwrite == Overwrite::refuse && std::filesystem::exists(destination))
-    throw destination_exists(destination);
-}
-
-// ---------------------------------------------------------------------------
-// Writer
-
 namespace {
 
 // ".<name>.tmp-<pid>-<random>": hidden, in the destination's directory (so
@@ -108,6 +94,47 @@ std::filesystem::path temporary_name(const std::filesystem::path& destination) {
   name << "." << destination.filename().string() << ".tmp-" << getpid() << "-" << std::hex << entropy();
   return destination.parent_path() / name.str();
 }
+
+// Can a file be created beside `destination`? Tried, not guessed: access(2) answers yes for root in a
+// read-only directory and on some read-only file systems. The probe is removed at once. Returns the
+// system's reason when not.
+std::optional<std::string> cannot_create_beside(const std::filesystem::path& destination) {
+  const std::filesystem::path probe = temporary_name(destination);
+  const int descriptor = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (descriptor < 0) return system_error_text();
+  ::close(descriptor);
+  ::unlink(probe.c_str());
+  return std::nullopt;
+}
+
+}  // namespace
+
+void check_destination(const std::filesystem::path& destination, Overwrite overwrite) {
+  if (destination.empty()) throw InputError("cannot write '': the output file name is empty");
+  const std::filesystem::path directory =
+      destination.parent_path().empty() ? std::filesystem::path(".") : destination.parent_path();
+  if (!std::filesystem::is_directory(directory))
+    throw InputError("cannot write " + quoted(destination) + ": directory " + quoted(directory) +
+                     " does not exist");
+  if (std::filesystem::is_directory(destination) || !destination.has_filename())
+    throw InputError("cannot write " + quoted(destination) + ": it is a directory");
+  if (overwrite == Overwrite::refuse && std::filesystem::exists(destination))
+    throw destination_exists(destination);
+  if (const std::optional<std::string> reason = cannot_create_beside(destination))
+    throw InputError("cannot write " + quoted(destination) + ": directory " + quoted(directory) +
+                     " is not writable (" + *reason + ")");
+}
+
+void require_schema(const std::filesystem::path& path, const std::string& schema, const std::string& option) {
+  const std::string found = ArtifactReader::schema_of(path);
+  if (found != schema)
+    throw InputError(quoted(path) + " is a " + found + " artifact; " + option + " expects " + schema);
+}
+
+// ---------------------------------------------------------------------------
+// Writer
+
+namespace {
 
 void fsync_path(const std::filesystem::path& path, int flags) {
   const int descriptor = ::open(path.c_str(), flags);
@@ -459,6 +486,19 @@ std::string describe_extent(Eigen::Index extent) {
   return extent < 0 ? "any" : std::to_string(extent);
 }
 
+std::string describe_non_finite(double value) {
+  return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
+}
+
+// Position of the first value among `count` that is not finite, or `count`. The vectorised test of the
+// whole block first: a sound file costs one pass at memory bandwidth and no copy.
+std::size_t first_non_finite(const double* values, std::size_t count) {
+  if (count == 0 || Eigen::Map<const Eigen::ArrayXd>(values, static_cast<Eigen::Index>(count)).allFinite())
+    return count;
+  return static_cast<std::size_t>(
+      std::find_if(values, values + count, [](double v) { return !std::isfinite(v); }) - values);
+}
+
 }  // namespace
 
 struct ArtifactReader::Impl {
@@ -560,6 +600,34 @@ struct ArtifactReader::Impl {
                      std::to_string(dims[0]) + " x " + std::to_string(dims[1]));
   }
 
+  // Unless allowed, fails on the first NaN or infinity of `count` doubles; `where(k)` says where value k
+  // sits ("at entry 7 (row 2, column 1)").
+  template <class Where>
+  void check_finite(const std::string& name, const double* values, std::size_t count, NonFinite non_finite,
+                    Where&& where) const {
+    if (non_finite == NonFinite::allow) return;
+    const std::size_t k = first_non_finite(values, count);
+    if (k < count) fail(name, "non-finite value " + describe_non_finite(values[k]) + " " + where(k));
+  }
+
+  void check_finite_vector(const std::string& name, const double* values, std::size_t count,
+                           NonFinite non_finite) const {
+    check_finite(name, values, count, non_finite,
+                 [](std::size_t k) { return "at entry " + std::to_string(k); });
+  }
+
+  // A row-major rows x cols block of doubles (`per_entry` of them per matrix entry: 2 for complex,
+  // {real, imaginary}), its columns numbered from `first_column`.
+  void check_finite_matrix(const std::string& name, const double* values, hsize_t rows, hsize_t cols,
+                           NonFinite non_finite, int per_entry = 1, hsize_t first_column = 0) const {
+    check_finite(name, values, rows * cols * per_entry, non_finite, [&](std::size_t k) {
+      const std::size_t entry = k / per_entry;
+      return "at entry " + std::to_string(entry) + " (row " + std::to_string(entry / cols) + ", column " +
+             std::to_string(entry % cols + first_column) +
+             (per_entry == 2 ? (k % 2 ? ", imaginary part)" : ", real part)") : ")");
+    });
+  }
+
   void check_size(const std::string& name, hsize_t size, Eigen::Index expected) const {
     if (expected >= 0 && size != static_cast<hsize_t>(expected))
       fail(name, "expected " + std::to_string(expected) + " entries, found " + std::to_string(size));
@@ -575,12 +643,15 @@ struct ArtifactReader::Impl {
 
   template <class Matrix>
   Matrix read_dense(const std::string& name, h5::ElementKind expect, hid_t memory_type, Eigen::Index rows,
-                    Eigen::Index cols) const {
+                    Eigen::Index cols, NonFinite non_finite) const {
     auto [dataset, dims] = open_dataset(name, expect, 2);
     check_shape(name, dims, rows, cols);
-    Eigen::Matrix<typename Matrix::Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major(
-        dims[0], dims[1]);
+    using Scalar = typename Matrix::Scalar;
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major(dims[0], dims[1]);
     read(name, dataset, memory_type, row_major.data(), dims[0] * dims[1]);
+    constexpr int per_entry = sizeof(Scalar) / sizeof(double);  // std::complex<double>: {real, imag}
+    check_finite_matrix(name, reinterpret_cast<const double*>(row_major.data()), dims[0], dims[1], non_finite,
+                        per_entry);
     return row_major;
   }
 
@@ -599,12 +670,13 @@ struct ArtifactReader::Impl {
     return read_1d<std::vector<std::int64_t>>(name, h5::ElementKind::integer, H5T_NATIVE_INT64, size);
   }
 
-  Eigen::SparseMatrix<double> read_sparse(const std::string& name) const;
+  Eigen::SparseMatrix<double> read_sparse(const std::string& name, NonFinite non_finite) const;
 };
 
 // CSC as scipy writes it: indptr from 0 to nnz, row indices in range; rows
 // within a column may be unsorted or repeated (summed, as scipy does).
-Eigen::SparseMatrix<double> ArtifactReader::Impl::read_sparse(const std::string& name) const {
+Eigen::SparseMatrix<double> ArtifactReader::Impl::read_sparse(const std::string& name,
+                                                              NonFinite non_finite) const {
   if (h5::kind(open_object(name).get()) != H5I_GROUP)
     fail(name, "is a dataset, expected a sparse matrix group (data, indices, indptr, shape)");
   const std::vector<std::int64_t> shape = read_int64(name + "/shape", 2);
@@ -620,6 +692,12 @@ Eigen::SparseMatrix<double> ArtifactReader::Impl::read_sparse(const std::string&
     fail(name + "/indptr", "must run from 0 to nnz = " + std::to_string(nnz));
   for (std::int64_t col = 0; col < shape[1]; ++col)
     if (indptr[col + 1] < indptr[col]) fail(name + "/indptr", "decreases at column " + std::to_string(col));
+  check_finite(name + "/data", data.data(), data.size(), non_finite, [&](std::size_t k) {
+    const auto column =
+        std::upper_bound(indptr.begin(), indptr.end(), static_cast<std::int64_t>(k)) - indptr.begin() - 1;
+    return "at entry " + std::to_string(k) + " (row " + std::to_string(indices[k]) + ", column " +
+           std::to_string(column) + ")";
+  });
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(data.size());
   for (std::int64_t col = 0; col < shape[1]; ++col) {
@@ -663,19 +741,25 @@ bool ArtifactReader::has(const std::string& name) const {
   return h5::exists(impl_->file.get(), name);
 }
 
-Eigen::MatrixXd ArtifactReader::read_matrix(const std::string& name, Eigen::Index rows,
-                                            Eigen::Index cols) const {
-  return impl_->read_dense<Eigen::MatrixXd>(name, h5::ElementKind::real, H5T_NATIVE_DOUBLE, rows, cols);
+Eigen::MatrixXd ArtifactReader::read_matrix(const std::string& name, Eigen::Index rows, Eigen::Index cols,
+                                            NonFinite non_finite) const {
+  return impl_->read_dense<Eigen::MatrixXd>(name, h5::ElementKind::real, H5T_NATIVE_DOUBLE, rows, cols,
+                                            non_finite);
 }
 
 Eigen::MatrixXcd ArtifactReader::read_complex_matrix(const std::string& name, Eigen::Index rows,
-                                                     Eigen::Index cols) const {
+                                                     Eigen::Index cols, NonFinite non_finite) const {
   Handle complex = h5::complex_type();
-  return impl_->read_dense<Eigen::MatrixXcd>(name, h5::ElementKind::complex, complex.get(), rows, cols);
+  return impl_->read_dense<Eigen::MatrixXcd>(name, h5::ElementKind::complex, complex.get(), rows, cols,
+                                             non_finite);
 }
 
-Eigen::VectorXd ArtifactReader::read_vector(const std::string& name, Eigen::Index size) const {
-  return impl_->read_1d<Eigen::VectorXd>(name, h5::ElementKind::real, H5T_NATIVE_DOUBLE, size);
+Eigen::VectorXd ArtifactReader::read_vector(const std::string& name, Eigen::Index size,
+                                            NonFinite non_finite) const {
+  Eigen::VectorXd values =
+      impl_->read_1d<Eigen::VectorXd>(name, h5::ElementKind::real, H5T_NATIVE_DOUBLE, size);
+  impl_->check_finite_vector(name, values.data(), static_cast<std::size_t>(values.size()), non_finite);
+  return values;
 }
 
 Eigen::VectorXi ArtifactReader::read_index_vector(const std::string& name, Eigen::Index size) const {
@@ -691,24 +775,25 @@ Eigen::VectorXi ArtifactReader::read_index_vector(const std::string& name, Eigen
 }
 
 Eigen::SparseMatrix<double> ArtifactReader::read_sparse(const std::string& name, Eigen::Index rows,
-                                                        Eigen::Index cols) const {
-  Eigen::SparseMatrix<double> matrix = impl_->read_sparse(name);
+                                                        Eigen::Index cols, NonFinite non_finite) const {
+  Eigen::SparseMatrix<double> matrix = impl_->read_sparse(name, non_finite);
   impl_->check_shape(name, {static_cast<hsize_t>(matrix.rows()), static_cast<hsize_t>(matrix.cols())}, rows,
                      cols);
   return matrix;
 }
 
-double ArtifactReader::read_scalar(const std::string& name) const {
+double ArtifactReader::read_scalar(const std::string& name, NonFinite non_finite) const {
   auto [dataset, dims] = impl_->open_dataset(name, h5::ElementKind::real, -1);
   if (!(dims.empty() || (dims.size() == 1 && dims[0] == 1)))
     impl_->fail(name, "is " + describe_rank(dims.size()) + ", expected a scalar");
   double value = 0;
   impl_->read(name, dataset, H5T_NATIVE_DOUBLE, &value, 1);
+  impl_->check_finite(name, &value, 1, non_finite, [](std::size_t) { return std::string("(the scalar)"); });
   return value;
 }
 
-Eigen::MatrixXd ArtifactReader::read_columns(const std::string& name, Eigen::Index first,
-                                             Eigen::Index count) const {
+Eigen::MatrixXd ArtifactReader::read_columns(const std::string& name, Eigen::Index first, Eigen::Index count,
+                                             NonFinite non_finite) const {
   auto [dataset, dims] = impl_->open_dataset(name, h5::ElementKind::real, 2);
   const auto stored = static_cast<Eigen::Index>(dims[1]);
   if (first < 0 || count < 0 || first + count > stored)
@@ -725,6 +810,8 @@ Eigen::MatrixXd ArtifactReader::read_columns(const std::string& name, Eigen::Ind
     impl_->fail(name, "cannot select columns: " + h5::last_error());
   impl_->read(name, dataset, H5T_NATIVE_DOUBLE, block.data(), dims[0] * count, memory_space.get(),
               file_space.get());
+  impl_->check_finite_matrix(name, block.data(), dims[0], static_cast<hsize_t>(count), non_finite, 1,
+                             static_cast<hsize_t>(first));
   return block;
 }
 
@@ -743,14 +830,18 @@ std::optional<std::string> ArtifactReader::string_attribute(const std::string& o
   return h5::read_string_attribute(handle.get(), key);
 }
 
-std::optional<double> ArtifactReader::numeric_attribute(const std::string& object,
-                                                        const std::string& key) const {
+std::optional<double> ArtifactReader::numeric_attribute(const std::string& object, const std::string& key,
+                                                        NonFinite non_finite) const {
   Handle handle = impl_->open_object(object);
   const h5::AttributeKind kind = h5::attribute_kind(handle.get(), key);
   if (kind == h5::AttributeKind::missing) return std::nullopt;
   if (kind != h5::AttributeKind::integer && kind != h5::AttributeKind::real)
     impl_->fail(object, "attribute '" + key + "' is not a number");
-  return h5::read_double_attribute(handle.get(), key);
+  const double value = h5::read_double_attribute(handle.get(), key);
+  if (non_finite == NonFinite::reject && !std::isfinite(value))
+    impl_->fail(object,
+                "attribute '" + key + "' is " + describe_non_finite(value) + ", expected a finite number");
+  return value;
 }
 
 }  // namespace railmodal::io

@@ -21,6 +21,12 @@
 // Errors: a bad input file or dataset is an InputError naming file and
 // dataset; a failure of HDF5 while writing is a std::runtime_error naming the
 // destination and dataset. HDF5's own error stack is never printed.
+//
+// Finiteness: every real or complex value a reader returns (dense, sparse,
+// column block, scalar, numeric attribute) is finite; a NaN or an infinity is
+// an InputError naming file, dataset and entry. A dataset that may hold an
+// infinity by its schema (e.g. an empty band's level, -inf dB) is read with
+// NonFinite::allow.
 #pragma once
 
 #include <Eigen/Dense>
@@ -57,11 +63,23 @@ std::string created_by(const std::string& tool_name);
 
 enum class Overwrite { refuse, replace };
 
-// Throws InputError when `destination` cannot become an artifact: its
-// directory is missing, it is a directory, or it exists and `overwrite` is
-// refuse. The writer calls it; a tool may call it before long work to fail
-// early.
+// What a read does with a NaN or an infinity: an InputError (the default) or
+// the value as stored (a dataset whose schema allows it).
+enum class NonFinite { reject, allow };
+
+// Throws InputError when `destination` cannot become an artifact (or any
+// output file): the name is empty, its directory is missing or not writable
+// (a file is created there and removed at once, so a read-only file system
+// fails as a read-only directory does, for root too), it is a directory, or it
+// exists and `overwrite` is refuse. The writer calls it; every tool calls it
+// before reading its inputs, to fail early.
 void check_destination(const std::filesystem::path& destination, Overwrite overwrite);
+
+// Throws InputError "file 'x.modes.h5' is a railmodal.modes artifact; --fe
+// expects railmodal.fe" when `path` is an artifact of another schema; a missing
+// or non-artifact file fails as ArtifactReader's constructor does. `option`
+// names what the file was given as (e.g. "--fe").
+void require_schema(const std::filesystem::path& path, const std::string& schema, const std::string& option);
 
 class ArtifactWriter {
  public:
@@ -130,25 +148,36 @@ class ArtifactReader {
   bool has(const std::string& name) const;
 
   // Each read names file and dataset in its error: missing dataset, wrong
-  // rank or type, or (when given, -1 = any) a shape mismatch. Real reads
-  // accept integer datasets (converted); complex and real never mix.
-  Eigen::MatrixXd read_matrix(const std::string& name, Eigen::Index rows = -1, Eigen::Index cols = -1) const;
+  // rank or type, (when given, -1 = any) a shape mismatch, or, unless
+  // NonFinite::allow, a NaN or infinity (with its entry: "file 'x.fe.h5',
+  // dataset 'matrices/K/data': non-finite value nan at entry 17 (row 3,
+  // column 5)"). Real reads accept integer datasets (converted); complex and
+  // real never mix.
+  Eigen::MatrixXd read_matrix(const std::string& name, Eigen::Index rows = -1, Eigen::Index cols = -1,
+                              NonFinite non_finite = NonFinite::reject) const;
   Eigen::MatrixXcd read_complex_matrix(const std::string& name, Eigen::Index rows = -1,
-                                       Eigen::Index cols = -1) const;
-  Eigen::VectorXd read_vector(const std::string& name, Eigen::Index size = -1) const;
+                                       Eigen::Index cols = -1,
+                                       NonFinite non_finite = NonFinite::reject) const;
+  Eigen::VectorXd read_vector(const std::string& name, Eigen::Index size = -1,
+                              NonFinite non_finite = NonFinite::reject) const;
   Eigen::VectorXi read_index_vector(const std::string& name, Eigen::Index size = -1) const;
   Eigen::SparseMatrix<double> read_sparse(const std::string& name, Eigen::Index rows = -1,
-                                          Eigen::Index cols = -1) const;
-  double read_scalar(const std::string& name) const;
+                                          Eigen::Index cols = -1,
+                                          NonFinite non_finite = NonFinite::reject) const;
+  double read_scalar(const std::string& name, NonFinite non_finite = NonFinite::reject) const;
   // Reads columns [first, first+count) of a dense matrix without loading the
-  // rest (truncation of a stored mode set to fewer modes).
-  Eigen::MatrixXd read_columns(const std::string& name, Eigen::Index first, Eigen::Index count) const;
+  // rest (truncation of a stored mode set to fewer modes); only those columns
+  // are checked for finiteness.
+  Eigen::MatrixXd read_columns(const std::string& name, Eigen::Index first, Eigen::Index count,
+                               NonFinite non_finite = NonFinite::reject) const;
   // The `units` attribute of a dataset or group (InputError if absent).
   std::string units(const std::string& name) const;
   // Attributes of the root ("") or of a dataset or group: std::nullopt when
-  // absent, InputError when the object is missing or the kind differs.
+  // absent, InputError when the object is missing or the kind differs (or,
+  // unless NonFinite::allow, a numeric attribute is NaN or infinite).
   std::optional<std::string> string_attribute(const std::string& object, const std::string& key) const;
-  std::optional<double> numeric_attribute(const std::string& object, const std::string& key) const;
+  std::optional<double> numeric_attribute(const std::string& object, const std::string& key,
+                                          NonFinite non_finite = NonFinite::reject) const;
 
  private:
   struct Impl;

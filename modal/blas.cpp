@@ -5,7 +5,15 @@ namespace railmodal::modal::blas {
 void gemm(CBLAS_TRANSPOSE op, double alpha, const Columns& a, const Columns& b, double beta,
           Eigen::Ref<Eigen::MatrixXd> c) {
   const Eigen::Index inner = op == CblasTrans ? a.rows() : a.cols();
-  if (c.size() == 0 || inner == 0) return;
+  if (c.size() == 0) return;
+  if (inner ==
+      0) {  // an empty sum: C = beta C (C may be uninitialised when beta = 0, e.g. Phi^T A Phi of A = 0)
+    if (beta == 0.0)
+      c.setZero();
+    else
+      c *= beta;
+    return;
+  }
   cblas_dgemm(CblasColMajor, op, CblasNoTrans, c.rows(), c.cols(), inner, alpha, a.data(), a.outerStride(),
               b.data(), b.outerStride(), beta, c.data(), c.outerStride());
 }

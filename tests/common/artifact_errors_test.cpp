@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <unistd.h>
+
+#include <cmath>
 #include <functional>
+#include <limits>
 
 #include "common/artifact.hpp"
 #include "common/error.hpp"
@@ -169,6 +173,102 @@ TEST_F(SparseValidationTest, IndptrDecreasing) {
 TEST_F(SparseValidationTest, IndptrOfWrongLength) {
   write_csc((Eigen::VectorXi(2) << 0, 1).finished(), (Eigen::VectorXi(2) << 0, 2).finished());
   expect_input_error([&] { fe().read_sparse("K"); }, {"dataset 'K/indptr'", "expected 3 entries, found 2"});
+}
+
+// Every real or complex value read is finite, else an InputError naming file, dataset and entry; a dataset
+// whose schema allows an infinity is read with NonFinite::allow.
+class NonFiniteTest : public ReaderErrorTest {
+ protected:
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+
+  void write_bad() const {
+    ArtifactWriter out(artifact(), "railmodal.fe", 1, "assemble", {}, {}, Overwrite::refuse);
+    Eigen::MatrixXd dense = Eigen::MatrixXd::Ones(4, 3);
+    dense(2, 1) = nan;
+    out.write("dense", dense, "1");
+    Eigen::MatrixXcd complex = Eigen::MatrixXcd::Ones(2, 2);
+    complex(1, 0) = {1.0, -inf};
+    out.write("complex", complex, "1");
+    Eigen::VectorXd vector = Eigen::VectorXd::Ones(5);
+    vector(3) = inf;
+    out.write("vector", vector, "1");
+    Eigen::SparseMatrix<double> sparse(3, 3);
+    sparse.insert(0, 0) = 1.0;
+    sparse.insert(2, 1) = nan;
+    sparse.insert(1, 2) = 2.0;
+    out.write("sparse", sparse, "1");
+    out.write_scalar("scalar", -inf, "1");
+    Eigen::MatrixXd shapes = Eigen::MatrixXd::Ones(6, 40);
+    shapes(4, 35) = nan;
+    out.write_compressed("shapes", shapes, "1");
+    out.set_attribute("", "speed", nan);
+    out.commit();
+  }
+};
+
+TEST_F(NonFiniteTest, EveryReadNamesTheDatasetAndTheEntry) {
+  write_bad();
+  const ArtifactReader in = fe();
+  const std::string name = "file '" + artifact().string() + "'";
+  expect_input_error([&] { in.read_matrix("dense"); },
+                     {name, "dataset 'dense'", "non-finite value nan at entry 7 (row 2, column 1)"});
+  expect_input_error([&] { in.read_complex_matrix("complex"); },
+                     {"dataset 'complex'", "-inf", "(row 1, column 0, imaginary part)"});
+  expect_input_error([&] { in.read_vector("vector"); }, {"dataset 'vector'", "inf at entry 3"});
+  expect_input_error([&] { in.read_sparse("sparse"); },
+                     {"dataset 'sparse/data'", "nan at entry 1 (row 2, column 1)"});
+  expect_input_error([&] { in.read_scalar("scalar"); }, {"dataset 'scalar'", "-inf"});
+  expect_input_error([&] { in.read_columns("shapes", 32, 8); },
+                     {"dataset 'shapes'", "nan", "(row 4, column 35)"});
+  expect_input_error([&] { in.numeric_attribute("", "speed"); }, {name, "attribute 'speed' is nan"});
+  // Only the columns read are checked: the leading 32 are sound.
+  EXPECT_EQ(in.read_columns("shapes", 0, 32).sum(), 6.0 * 32);
+}
+
+TEST_F(NonFiniteTest, AllowReadsTheValuesAsStored) {
+  write_bad();
+  const ArtifactReader in = fe();
+  EXPECT_TRUE(std::isnan(in.read_matrix("dense", -1, -1, NonFinite::allow)(2, 1)));
+  EXPECT_EQ(in.read_complex_matrix("complex", -1, -1, NonFinite::allow)(1, 0).imag(), -inf);
+  EXPECT_EQ(in.read_vector("vector", -1, NonFinite::allow)(3), inf);
+  EXPECT_TRUE(std::isnan(in.read_sparse("sparse", -1, -1, NonFinite::allow).coeff(2, 1)));
+  EXPECT_EQ(in.read_scalar("scalar", NonFinite::allow), -inf);
+  EXPECT_TRUE(std::isnan(in.read_columns("shapes", 32, 8, NonFinite::allow)(4, 3)));
+  EXPECT_TRUE(std::isnan(*in.numeric_attribute("", "speed", NonFinite::allow)));
+}
+
+// check_destination, which every tool calls before computing: every reason an output cannot be written.
+TEST_F(ReaderErrorTest, DestinationEmptyMissingDirectoryOrNotWritable) {
+  expect_input_error([&] { check_destination("", Overwrite::replace); }, {"output file name is empty"});
+  expect_input_error([&] { check_destination(file("none/x.h5"), Overwrite::replace); },
+                     {file("none/x.h5").string(), "does not exist"});
+  expect_input_error([&] { check_destination(dir_.string() + "/", Overwrite::replace); }, {"is a directory"});
+  // A read-only directory: 0555, or, for root (who may write there), /sys.
+  const std::filesystem::path locked = file("locked");
+  std::filesystem::create_directory(locked);
+  std::filesystem::permissions(locked,
+                               std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  const bool root = geteuid() == 0;
+  const std::filesystem::path readonly = root ? std::filesystem::path("/sys") : locked;
+  if (std::filesystem::is_directory(readonly)) {
+    expect_input_error(
+        [&] { check_destination(readonly / "x.h5", Overwrite::replace); },
+        {(readonly / "x.h5").string(), "directory '" + readonly.string() + "' is not writable"});
+  }
+  std::filesystem::permissions(locked, std::filesystem::perms::owner_all);
+  // A writable directory: nothing is left of the probe.
+  EXPECT_NO_THROW(check_destination(file("x.h5"), Overwrite::refuse));
+  EXPECT_EQ(entries(), std::vector<std::string>{"locked"});
+}
+
+TEST_F(ReaderErrorTest, RequireSchemaNamesTheOption) {
+  write_fe();
+  expect_input_error(
+      [&] { require_schema(artifact(), "railmodal.modes", "--modes-file"); },
+      {"'" + artifact().string() + "' is a railmodal.fe artifact; --modes-file expects railmodal.modes"});
+  EXPECT_NO_THROW(require_schema(artifact(), "railmodal.fe", "--fe"));
+  expect_input_error([&] { require_schema(file("none.h5"), "railmodal.fe", "--fe"); }, {"does not exist"});
 }
 
 }  // namespace

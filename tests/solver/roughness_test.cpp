@@ -212,7 +212,9 @@ TEST_F(RoughnessToolTest, WritesTheProfileAndTheBandTable) {
   EXPECT_EQ(reader.numeric_attribute("", "samples").value(), rail_samples);
   EXPECT_EQ(reader.numeric_attribute("", "seed").value(), 5);
   EXPECT_LT(reader.numeric_attribute("", "max_band_error").value(), 1e-9);  // round-off, as above
-  const Eigen::VectorXd attenuation = reader.read_vector("bands/contact_filter_attenuation", 22);
+  // A band level is -inf where its mean square is 0, so the band table is read as stored.
+  const Eigen::VectorXd attenuation =
+      reader.read_vector("bands/contact_filter_attenuation", 22, io::NonFinite::allow);
   // 2a = 11 mm: 40 cm band ka ≈ 0.09, H² ≈ 0.9985 (−0.007 dB); 0.315 cm band ka ≈ 11, far past the first
   // zero.
   EXPECT_NEAR(attenuation[0], 0.0, 0.01);
