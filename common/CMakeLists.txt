@@ -4,6 +4,7 @@ add_library(railmodal_common
   artifact.cpp
   hdf5_util.cpp
   log.cpp
+  option_checks.cpp
   stage_tool.cpp
 )
 target_include_directories(railmodal_common PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

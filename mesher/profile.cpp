@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/toml_type.hpp"
 
 namespace railmodal::mesher {
 
@@ -102,12 +103,16 @@ double signed_area(const std::vector<ProfileSegment>& outline) {
 Point2 read_point(const toml::node* node, const Context& ctx, const std::string& entry, const char* field,
                   double unit) {
   const toml::array* arr = node ? node->as_array() : nullptr;
-  if (!arr) ctx.fail(entry, std::string("field '") + field + "' missing or not an array [y, z]");
+  if (!arr)
+    ctx.fail(entry, std::string("field '") + field + "' missing or not an array [y, z], found " +
+                        describe_toml(node));
   if (arr->size() != 2) ctx.fail(entry, std::string("field '") + field + "' must have two numbers [y, z]");
   Point2 p;
   for (int i = 0; i < 2; ++i) {
     const auto v = (*arr)[i].value<double>();
-    if (!v || !std::isfinite(*v)) ctx.fail(entry, std::string("field '") + field + "' holds a non-number");
+    if (!v || !std::isfinite(*v))
+      ctx.fail(entry, std::string("field '") + field + "' must hold finite numbers, found " +
+                          describe_toml(&(*arr)[i]));
     p[i] = *v * unit;
   }
   return p;
@@ -119,7 +124,7 @@ double read_positive(const toml::table& table, const char* key, double fallback,
   if (!node) return fallback;
   const auto v = node->value<double>();
   if (!v || !std::isfinite(*v) || *v <= 0.0)
-    ctx.fail(entry, std::string("'") + key + "' must be a positive number");
+    ctx.fail(entry, std::string("'") + key + "' must be a positive number, found " + describe_toml(node));
   return *v;
 }
 
@@ -129,7 +134,7 @@ std::string read_string(const toml::table& table, const char* key, const Context
   const toml::node* node = table.get(key);
   if (!node) return {};
   const auto v = node->value<std::string>();
-  if (!v) ctx.fail(entry, std::string("'") + key + "' must be a string");
+  if (!v) ctx.fail(entry, std::string("'") + key + "' must be a string, found " + describe_toml(node));
   return *v;
 }
 
@@ -159,7 +164,8 @@ ProfileSegment make_arc(const Point2& start, const Point2& end, const Point2& ce
                         format_length(tol.length, tol.unit) + ")");
   if (const toml::node* r = entry.get("radius")) {
     const auto radius = r->value<double>();
-    if (!radius || *radius <= 0.0) ctx.fail(label, "'radius' must be a positive number");
+    if (!radius || !(*radius > 0.0))
+      ctx.fail(label, "'radius' must be a positive number, found " + describe_toml(r));
     const double given = *radius * tol.unit;
     if (std::abs(r0 - given) > tol.length || std::abs(r1 - given) > tol.length)
       ctx.fail(label, "radius " + format_length(given, tol.unit) +
@@ -203,7 +209,7 @@ std::vector<ProfileSegment> read_segments(const toml::table& root, const Toleran
     ++index;
     const std::string label = "segment " + std::to_string(index);
     const toml::table* entry = node.as_table();
-    if (!entry) ctx.fail(label, "not a table { type = ..., end = [y, z] }");
+    if (!entry) ctx.fail(label, "not a table { type = ..., end = [y, z] }, found " + describe_toml(&node));
     const std::string type = read_string(*entry, "type", ctx, label);
     const Point2 end = read_point(entry->get("end"), ctx, label, "end", tol.unit);
     if ((end - cursor).norm() <= tol.length) ctx.fail(label, "zero length: it ends where it starts");
@@ -216,7 +222,8 @@ std::vector<ProfileSegment> read_segments(const toml::table& root, const Toleran
       ctx.fail(label, "'type' must be \"line\" or \"arc\"");
     }
     const toml::node* corner = entry->get("corner");
-    if (corner && !corner->is_boolean()) ctx.fail(label, "'corner' must be true or false");
+    if (corner && !corner->is_boolean())
+      ctx.fail(label, "'corner' must be a boolean (true or false), found " + describe_toml(corner));
     segments.back().corner_at_start = corner && corner->value_or(false);
     cursor = end;
   }
@@ -253,7 +260,7 @@ std::vector<Point2> read_points(const toml::table& root, const std::filesystem::
   if (inline_points && file) ctx.fail("points", "give either 'points' or 'points_file', not both");
   if (file) {
     const auto name = file->value<std::string>();
-    if (!name) ctx.fail("points_file", "must be a file name");
+    if (!name) ctx.fail("points_file", "must be a file name (a string), found " + describe_toml(file));
     std::filesystem::path path(*name);
     if (path.is_relative()) path = base_dir / path;
     return read_points_csv(path, unit, ctx);
@@ -609,8 +616,9 @@ Profile parse_profile(const std::string& text, const std::string& source,
   if (read_string(root, "format", ctx, "format") != kFormat)
     ctx.fail("format", std::string("must be \"") + kFormat + "\"");
   const toml::node* version = root.get("format_version");
-  if (!version || version->value<int64_t>() != kFormatVersion)
-    ctx.fail("format_version", "must be " + std::to_string(kFormatVersion));
+  if (!version || !version->is_integer() || version->value<int64_t>() != kFormatVersion)
+    ctx.fail("format_version",
+             "must be " + std::to_string(kFormatVersion) + " (an integer), found " + describe_toml(version));
   const std::string units = read_string(root, "units", ctx, "units");
   Tolerances tol;
   if (units == "mm") {

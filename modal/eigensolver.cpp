@@ -139,7 +139,15 @@ EigenPairs DenseEigensolver::lowest_modes(const Eigen::SparseMatrix<double>& sti
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(
       Eigen::MatrixXd(stiffness), Eigen::MatrixXd(mass), Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
   if (solver.info() != Eigen::Success) {
-    throw NumericalError("dense eigensolver: failed (is the mass matrix positive definite?)");
+    // Say which: a NaN or infinity in either matrix also fails the factorisation.
+    for (const auto& [matrix, name] : {std::pair{&stiffness, "stiffness"}, {&mass, "mass"}}) {
+      for (Eigen::Index k = 0; k < matrix->outerSize(); ++k)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(*matrix, k); it; ++it)
+          if (!std::isfinite(it.value()))
+            throw NumericalError(log::cat("dense eigensolver: the ", name, " matrix has a non-finite entry ",
+                                          it.value(), " at (", it.row(), ", ", it.col(), ")"));
+    }
+    throw NumericalError("dense eigensolver: failed: the mass matrix is not positive definite");
   }
   const Eigen::VectorXd& lambda = solver.eigenvalues();  // ascending
   // A positive semi-definite K gives λ ≥ 0 up to round-off of order ε‖K‖/‖M‖.
@@ -236,10 +244,13 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
     mass_chunk.a_phi_columns = m_phi;
     Eigen::MatrixXd gram = blas::transposed_product(modes.shapes.leftCols(rows), mass_chunk.a_phi_columns);
     gram.block(begin, 0, width, width).diagonal().array() -= 1.0;
-    quality.orthonormality_error = std::max(quality.orthonormality_error, gram.cwiseAbs().maxCoeff());
+    // A NaN, once seen, is the error (std::max would drop it).
+    const double chunk_error = gram.cwiseAbs().maxCoeff<Eigen::PropagateNaN>();
+    if (!std::isnan(quality.orthonormality_error) && !(chunk_error <= quality.orthonormality_error))
+      quality.orthonormality_error = chunk_error;
   }
-  quality.max_backward_error = quality.backward_error.maxCoeff();
-  quality.max_relative_residual = quality.relative_residual.maxCoeff();
+  quality.max_backward_error = quality.backward_error.maxCoeff<Eigen::PropagateNaN>();
+  quality.max_relative_residual = quality.relative_residual.maxCoeff<Eigen::PropagateNaN>();
   return quality;
 }
 
@@ -251,22 +262,23 @@ void require_accurate(const ModeQuality& quality) {
   // block Lanczos's 30, while the block Lanczos before its start-block fix left 830 floors there and 1e3-1e5
   // on the paper rail (2.9e-6 at mode 400; docs/validation.md).
   constexpr double kFloors = 100.0;
-  if (quality.max_backward_error > kTolerance) {
+  // Every gate reads "not within": a NaN fails it.
+  if (!(quality.max_backward_error <= kTolerance)) {
     Eigen::Index worst = 0;
-    quality.backward_error.maxCoeff(&worst);
+    quality.backward_error.maxCoeff<Eigen::PropagateNaN>(&worst);
     throw NumericalError(log::cat("eigensolver: mode ", worst, " has backward error ",
-                                  quality.max_backward_error, " (> 1e-8)"));
+                                  quality.max_backward_error, " (allowed 1e-8)"));
   }
   for (Eigen::Index r = 0; r < quality.relative_residual.size(); ++r) {
     const double allowed = std::max(kTolerance, kFloors * quality.round_off_floor(r));
-    if (quality.relative_residual(r) > allowed) {
+    if (!(quality.relative_residual(r) <= allowed)) {
       throw NumericalError(
           log::cat("eigensolver: mode ", r, " has relative residual |K phi - w^2 M phi| / |K phi| = ",
                    quality.relative_residual(r), ", above 1e-8 and 100 times its round-off floor ",
                    quality.round_off_floor(r), " (an unconverged mode)"));
     }
   }
-  if (quality.orthonormality_error > kTolerance) {
+  if (!(quality.orthonormality_error <= kTolerance)) {
     throw NumericalError(log::cat("eigensolver: modes not M-orthonormal, max |PhiT M Phi - I| = ",
                                   quality.orthonormality_error));
   }

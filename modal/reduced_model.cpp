@@ -24,6 +24,16 @@ Eigen::MatrixXd leading_columns(const io::ArtifactReader& reader, const std::str
   return columns;
 }
 
+// ω and ζ of a stored mode set are ≥ 0 (finite: the reader checks that).
+void require_non_negative(const io::ArtifactReader& reader, const std::string& name,
+                          const Eigen::VectorXd& v) {
+  for (Eigen::Index r = 0; r < v.size(); ++r) {
+    if (v(r) < 0.0)
+      throw InputError("file '" + reader.path().string() + "', dataset '" + name + "': negative value " +
+                       std::to_string(v(r)) + " at entry " + std::to_string(r) + ", expected >= 0");
+  }
+}
+
 Eigen::MatrixXd leading_block(const io::ArtifactReader& reader, const std::string& name, Eigen::Index stored,
                               Eigen::Index m) {
   return leading_columns(reader, name, stored, m).topRows(m);
@@ -122,9 +132,12 @@ ReducedModel read_reduced_model(const std::filesystem::path& path, Eigen::Index 
     throw InputError("file '" + path.string() + "', dataset 'omega': " + std::to_string(modes) +
                      " modes requested, the file holds " + std::to_string(stored));
   }
+  require_non_negative(reader, "omega", omega);
+  const Eigen::VectorXd zeta = reader.read_vector("reduced/zeta", stored);
+  require_non_negative(reader, "reduced/zeta", zeta);
   ReducedModel model;
   model.omega = omega.head(modes);
-  model.zeta = reader.read_vector("reduced/zeta", stored).head(modes);
+  model.zeta = zeta.head(modes);
   model.G = leading_block(reader, "reduced/G", stored, modes);
   model.A = leading_block(reader, "reduced/A", stored, modes);
   model.Cw = leading_block(reader, "reduced/Cw", stored, modes);

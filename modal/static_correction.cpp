@@ -29,7 +29,7 @@ void subtract_modal_flexibility(const ReducedModel& model, double speed, StaticC
   const Eigen::PartialPivLU<Eigen::MatrixXd> modal_lu(modal_stiffness(model, speed));
   // K̃ ≈ diag(ω²) below the critical speed, condition ~ (ω_m/ω_1)²; a reciprocal
   // condition under 1e-14 means the modal stiffness is singular to working precision.
-  if (modal_lu.rcond() < 1e-14) {
+  if (!(modal_lu.rcond() >= 1e-14)) {  // NaN fails too
     throw NumericalError(log::cat("static correction: the modal stiffness is singular at V = ", speed,
                                   " m/s (reciprocal condition ", modal_lu.rcond(), ")"));
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "common/toml_type.hpp"
 
 namespace railmodal::solver {
 namespace {
@@ -15,7 +16,8 @@ double positive_number(const toml::table& table, const std::string& section, con
   const auto node = table[key];
   if (!node) throw InputError(file + ": missing field '" + field + "'");
   const auto value = node.value<double>();
-  if (!value) throw InputError(file + ": field '" + field + "' must be a number");
+  if (!value)
+    throw InputError(file + ": field '" + field + "' must be a number, found " + describe_toml(node));
   if (!std::isfinite(*value) || *value <= 0.0)
     throw InputError(file + ": field '" + field + "' must be positive, found " + std::to_string(*value));
   return *value;
@@ -23,6 +25,9 @@ double positive_number(const toml::table& table, const std::string& section, con
 
 const toml::table& section_table(const toml::table& root, const std::string& name, const std::string& file) {
   const toml::table* table = root[name].as_table();
+  if (!table && root[name])
+    throw InputError(file + ": '" + name + "' must be a section [" + name + "], found " +
+                     describe_toml(root[name]));
   if (!table) throw InputError(file + ": missing section [" + name + "]");
   return *table;
 }
@@ -33,13 +38,13 @@ Eigen::VectorXd number_array(const toml::table& load, const std::string& key, co
   const toml::array* values = load[key].as_array();
   if (!values || values->empty())
     throw InputError(file + ": field 'load." + key + "' must be a non-empty array of numbers (" + meaning +
-                     ")");
+                     "), found " + (values ? "an empty array" : describe_toml(load[key])));
   Eigen::VectorXd vector(static_cast<Eigen::Index>(values->size()));
   for (std::size_t i = 0; i < values->size(); ++i) {
     const auto value = (*values)[i].value<double>();
     if (!value || !std::isfinite(*value))
       throw InputError(file + ": entry " + std::to_string(i) + " of 'load." + key +
-                       "' is not a finite number");
+                       "' must be a finite number, found " + describe_toml(&(*values)[i]));
     vector(static_cast<Eigen::Index>(i)) = *value;
   }
   return vector;
@@ -51,6 +56,9 @@ void read_series_load(const toml::table& load, const std::filesystem::path& scen
                       Scenario& scenario) {
   const std::string file = scenario_path.string();
   const auto series_file = load["file"].value<std::string>();
+  if (!series_file && load["file"])
+    throw InputError(file + ": field 'load.file' must be a string (the contact-force artifact), found " +
+                     describe_toml(load["file"]));
   if (!series_file) throw InputError(file + ": field 'load.file' (the contact-force artifact) is missing");
   scenario.series_file = std::filesystem::path(*series_file).is_absolute()
                              ? std::filesystem::path(*series_file)
@@ -59,7 +67,8 @@ void read_series_load(const toml::table& load, const std::filesystem::path& scen
   scenario.direction = number_array(load, "direction", "weight per loaded DOF", file);
   if (scenario.direction.norm() == 0.0) throw InputError(file + ": field 'load.direction' is all zero");
   if (load["subtract_preload"] && !load["subtract_preload"].is_boolean())
-    throw InputError(file + ": field 'load.subtract_preload' must be true or false");
+    throw InputError(file + ": field 'load.subtract_preload' must be a boolean (true or false), found " +
+                     describe_toml(load["subtract_preload"]));
   scenario.subtract_preload = load["subtract_preload"].value_or(true);
 }
 
@@ -78,11 +87,15 @@ Scenario read_scenario(const std::filesystem::path& path) {
   Scenario scenario;
   const auto speed = root["speed"].value<double>();
   if (!speed || !std::isfinite(*speed) || *speed < 0.0)
-    throw InputError(file + ": field 'speed' must be a non-negative number (m/s)");
+    throw InputError(file + ": field 'speed' must be a non-negative number (m/s), found " +
+                     describe_toml(root["speed"]));
   scenario.speed = *speed;
 
   const toml::table& load = section_table(root, "load", file);
   const std::string kind = load["type"].value_or(std::string{});
+  if (!load["type"].is_string())
+    throw InputError(file + ": field 'load.type' must be a string, \"constant\" or \"series\", found " +
+                     describe_toml(load["type"]));
   if (kind == "constant") {
     scenario.load_kind = LoadKind::constant;
     scenario.force = number_array(load, "force", "N per loaded DOF", file);

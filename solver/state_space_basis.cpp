@@ -213,7 +213,7 @@ ExactBlock exact_block(const MatrixXd& a, const MatrixXcd& v_good, const MatrixX
 void check_block(const ExactBlock& block, Index size, const SpectralOptions& options) {
   const std::string what = "decoupled integrator: the invariant subspace of the " + std::to_string(size) +
                            " defective or ill-conditioned eigenvalues ";
-  if (block.rank_gap > max_rank_gap)
+  if (!(block.rank_gap <= max_rank_gap))
     throw NumericalError(what + "has no clear dimension (singular value gap " + number(block.rank_gap) +
                          " > " + number(max_rank_gap) + ")");
   if (!(block.projector_norm <= options.max_eigenvalue_condition))

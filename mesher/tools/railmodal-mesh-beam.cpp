@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/log.hpp"
+#include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
 #include "mesher/beam_mesh.hpp"
 
@@ -27,9 +28,15 @@ int main(int argc, char** argv) {
   int elements = 100;
   std::vector<double> output_x;
   std::string out_path = "beam.mesh.h5";
-  tool.app().add_option("-L,--length", length, "rail length L of the cyclic model (m)");
-  tool.app().add_option("-n,--elements", elements, "number of elements (even, >= 2)");
-  tool.app().add_option("--output-x", output_x, "output positions (m), snapped to the nearest nodes");
+  tool.app()
+      .add_option("-L,--length", length, "rail length L of the cyclic model (m)")
+      ->check(railmodal::checks::positive());
+  tool.app()
+      .add_option("-n,--elements", elements, "number of elements (even, >= 2)")
+      ->check(railmodal::checks::positive_integer());
+  tool.app()
+      .add_option("--output-x", output_x, "output positions (m), snapped to the nearest nodes")
+      ->check(railmodal::checks::finite());
   tool.app().add_option("-o,--out", out_path, "mesh artifact to write (railmodal.beam_mesh)");
 
   return tool.run(argc, argv, [&] {

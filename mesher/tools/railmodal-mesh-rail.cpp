@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "common/log.hpp"
+#include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
 #include "mesher/profile.hpp"
 #include "mesher/rail_mesh.hpp"
@@ -56,18 +57,25 @@ int main(int argc, char** argv) {
   CLI::App& app = tool.app();
   app.add_option("-p,--profile", profile_path, "rail profile file (docs/profile-format.md)")->required();
   app.add_option("-s,--section-size", section_options.size,
-                 "target edge length of the section quadrilaterals (m)");
+                 "target edge length of the section quadrilaterals (m)")
+      ->check(railmodal::checks::positive());
   app.add_option("--contact-size", section_options.contact_size,
-                 "edge length at the crown top, the nominal contact point (m); 0: no refinement");
-  app.add_option("--contact-radius", section_options.contact_radius, "radius of the refined zone (m)");
-  app.add_option("-L,--length", grading.length, "rail length L: the cyclic period or the free segment (m)");
-  app.add_option("--h0", grading.h0, "element length at the contact section x = 0 (m)");
+                 "edge length at the crown top, the nominal contact point (m); 0: no refinement")
+      ->check(railmodal::checks::non_negative());
+  app.add_option("--contact-radius", section_options.contact_radius, "radius of the refined zone (m)")
+      ->check(railmodal::checks::non_negative());
+  app.add_option("-L,--length", grading.length, "rail length L: the cyclic period or the free segment (m)")
+      ->check(railmodal::checks::positive());
+  app.add_option("--h0", grading.h0, "element length at the contact section x = 0 (m)")
+      ->check(railmodal::checks::positive());
   app.add_option("--graded-fraction", grading.graded_fraction,
-                 "share of the half-length over which the element length grows linearly");
-  app.add_option("--h-outer", grading.h_outer, "element length over the uniform outer part (m)");
+                 "share of the half-length over which the element length grows linearly")
+      ->check(railmodal::checks::in_range(0.0, 1.0));
+  app.add_option("--h-outer", grading.h_outer, "element length over the uniform outer part (m)")
+      ->check(railmodal::checks::positive());
   app.add_flag("--free", free_segment, "a free straight segment instead of the cyclic rail");
-  app.add_option("--output-point", output_points,
-                 "x y z (m) of a point whose nearest node is an output node");
+  app.add_option("--output-point", output_points, "x y z (m) of a point whose nearest node is an output node")
+      ->check(railmodal::checks::finite());
   app.add_option("-o,--out", out_path, "mesh artifact to write (railmodal.rail_mesh)");
   app.add_option("--msh", msh_path, "gmsh file of the same mesh (default: beside the artifact, .msh)");
 

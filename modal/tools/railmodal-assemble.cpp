@@ -47,12 +47,16 @@ int main(int argc, char** argv) {
   app.add_option("--mesh", mesh_path, "mesh artifact (railmodal.beam_mesh or railmodal.rail_mesh)")
       ->required();
   rmod::add_beam_property_options(app, beam);
-  app.add_option("--poisson", material.poisson, "3D: Poisson's ratio nu");
-  app.add_option("--density", material.density, "3D: density rho (kg/m^3)");
+  app.add_option("--poisson", material.poisson, "3D: Poisson's ratio nu, in (-1, 0.5)")
+      ->check(railmodal::checks::in_range(-1.0, 0.5));
+  app.add_option("--density", material.density, "3D: density rho (kg/m^3)")
+      ->check(railmodal::checks::positive());
   app.add_option("--bed-longitudinal-fraction", bed.longitudinal_fraction,
-                 "3D: longitudinal (x) bed stiffness and damping / vertical");
+                 "3D: longitudinal (x) bed stiffness and damping / vertical")
+      ->check(railmodal::checks::non_negative());
   app.add_option("--bed-lateral-fraction", bed.lateral_fraction,
-                 "3D: lateral (y) bed stiffness and damping / vertical");
+                 "3D: lateral (y) bed stiffness and damping / vertical")
+      ->check(railmodal::checks::non_negative());
   app.add_option("-o,--out", out_path, "FE artifact to write (railmodal.fe)");
 
   return tool.run(argc, argv, [&] {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/log.hpp"
+#include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
 #include "modal/fe_model.hpp"
 #include "modal/moving_load_closed_form.hpp"
@@ -34,17 +35,27 @@ int main(int argc, char** argv) {
   for (CLI::Option* option : railmodal::modal::add_beam_property_options(tool.app(), properties)) {
     option->excludes(fe_option);
   }
-  tool.app().add_option("-V,--speed", speed, "load speed V (m/s)")->required();
-  tool.app().add_option("-F,--load", force, "vertical force F (N, z up: negative pushes down)");
-  tool.app().add_option("--half-width", half_width, "profile over xi in [-half-width, half-width] (m)");
-  tool.app().add_option("--points", points, "profile points (odd, so xi = 0 is one)");
+  namespace checks = railmodal::checks;
+  tool.app().add_option("-V,--speed", speed, "load speed V (m/s)")->required()->check(checks::non_negative());
+  tool.app()
+      .add_option("-F,--load", force, "vertical force F (N, z up: negative pushes down)")
+      ->check(checks::finite());
+  tool.app()
+      .add_option("--half-width", half_width, "profile over xi in [-half-width, half-width] (m)")
+      ->check(checks::positive());
+  tool.app()
+      .add_option("--points", points, "profile points (odd, so xi = 0 is one)")
+      ->check(checks::positive_integer());
   tool.app().add_option("-o,--out", out_path, "analytic artifact to write (railmodal.analytic)");
 
   return tool.run(argc, argv, [&] {
     railmodal::io::check_destination(out_path, tool.overwrite());
 
     // 2. The beam's properties.
-    if (fe_option->count()) properties = railmodal::modal::read_beam_properties(fe_path);
+    if (fe_option->count()) {
+      railmodal::io::require_schema(fe_path, railmodal::modal::kFeSchema, "--fe");
+      properties = railmodal::modal::read_beam_properties(fe_path);
+    }
     railmodal::modal::validate(properties, fe_option->count() ? fe_path : std::string("options"));
 
     // 3. Roots of D(κ) and the residue sums (eqs. 2.10, 2.11).

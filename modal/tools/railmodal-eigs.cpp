@@ -24,6 +24,7 @@
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
 #include "modal/blas.hpp"
 #include "modal/eigensolver.hpp"
@@ -55,14 +56,21 @@ int main(int argc, char** argv) {
   Eigen::Index modes = 0;
   double max_frequency = 0.0, modal_damping = 0.0;
   tool.app().add_option("--fe", fe_path, "FE artifact (railmodal.fe)")->required();
-  auto* modes_option = tool.app().add_option("-m,--modes", modes, "number of lowest modes")->default_str("");
+  namespace checks = railmodal::checks;
+  auto* modes_option = tool.app()
+                           .add_option("-m,--modes", modes, "number of lowest modes")
+                           ->default_str("")
+                           ->check(checks::positive_integer());
   auto* frequency_option =
       tool.app()
           .add_option("--max-frequency", max_frequency, "keep all modes up to this frequency (Hz)")
-          ->default_str("");
+          ->default_str("")
+          ->check(checks::positive());
   modes_option->excludes(frequency_option);
-  tool.app().add_option("--modal-damping", modal_damping,
-                        "modal damping ratio zeta of every mode (the bed damps too)");
+  tool.app()
+      .add_option("--modal-damping", modal_damping,
+                  "modal damping ratio zeta of every mode (the bed damps too)")
+      ->check(checks::non_negative());
   tool.app().add_option("-o,--out", out_path, "modes artifact to write (railmodal.modes)");
   std::string solver_name = "auto";
   railmodal::modal::SlicingOptions slicing;
@@ -71,14 +79,18 @@ int main(int argc, char** argv) {
   tool.app()
       .add_option("--solver", solver_name, "eigensolver: dense, slicing, or auto (dense up to 3000 DOFs)")
       ->check(CLI::IsMember({"auto", "dense", "slicing"}));
-  tool.app().add_option("--slice-modes", slicing.modes_per_slice,
-                        "target number of modes per slice (slicing solver)");
+  tool.app()
+      .add_option("--slice-modes", slicing.modes_per_slice,
+                  "target number of modes per slice (slicing solver)")
+      ->check(checks::positive_integer());
   tool.app()
       .add_option("--lanczos", lanczos_name,
                   "Lanczos of the slicing solver: block (several solves per pass) or arpack (one per step)")
       ->check(CLI::IsMember({"arpack", "block"}));
-  tool.app().add_option("--block-size", slicing.block_size,
-                        "right-hand sides per solve of the block Lanczos (slicing solver)");
+  tool.app()
+      .add_option("--block-size", slicing.block_size,
+                  "right-hand sides per solve of the block Lanczos (slicing solver)")
+      ->check(checks::positive_integer());
   std::string symmetry = "auto";
   tool.app()
       .add_option("--symmetry", symmetry,
@@ -95,6 +107,7 @@ int main(int argc, char** argv) {
     if (slicing.block_size < 1) throw railmodal::InputError("--block-size must be positive");
     slicing.lanczos = lanczos_name == "arpack" ? Lanczos::arpack : Lanczos::block;
     railmodal::io::check_destination(out_path, tool.overwrite());
+    railmodal::io::require_schema(fe_path, railmodal::modal::kFeSchema, "--fe");
 
     // 2. Read the FE matrices.
     railmodal::log::Stopwatch clock;

@@ -18,6 +18,7 @@
 #include "common/artifact.hpp"
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
 #include "mesher/rail_mesh_io.hpp"
 #include "modal/mode_export.hpp"
@@ -37,7 +38,9 @@ int main(int argc, char** argv) {
   app.add_option("--modes-file", modes_path, "modes artifact (railmodal.modes) computed on that mesh")
       ->required();
   auto* select_option = app.add_option("--select", select, "modes to export, 1-based: 1,2,10-12");
-  auto* count_option = app.add_option("-m,--modes", count, "export the first N modes")->default_str("");
+  auto* count_option = app.add_option("-m,--modes", count, "export the first N modes")
+                           ->default_str("")
+                           ->check(railmodal::checks::positive_integer());
   select_option->excludes(count_option);
   app.add_option("-o,--out", out_path, "file to write: .msh (gmsh) or .vtu (ParaView)");
 
@@ -45,6 +48,8 @@ int main(int argc, char** argv) {
     // 2. Fail early on an output that cannot be written and on a missing selection.
     rmod::require_view_format(out_path);
     railmodal::io::check_destination(out_path, tool.overwrite());
+    railmodal::io::require_schema(mesh_path, railmodal::mesher::kRailMeshSchema, "--mesh");
+    railmodal::io::require_schema(modes_path, rmod::kModesSchema, "--modes-file");
     if (!select_option->count() && !count_option->count())
       throw railmodal::InputError("give the modes to export: --select LIST or --modes N");
     if (count_option->count() && count < 1) throw railmodal::InputError("--modes must be positive");

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "common/log.hpp"
+#include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
 #include "modal/fe_model.hpp"
 #include "modal/reduced_model.hpp"
@@ -47,12 +48,18 @@ int main(int argc, char** argv) {
       ->required();
   tool.app()
       .add_option("-m,--modes", modes, "number of modes kept (leading modes of --modes-file)")
-      ->required();
-  tool.app().add_option("-V,--speed", speed, "vehicle speed V (m/s)")->required();
+      ->required()
+      ->check(railmodal::checks::positive_integer());
+  tool.app()
+      .add_option("-V,--speed", speed, "vehicle speed V (m/s)")
+      ->required()
+      ->check(railmodal::checks::non_negative());
   tool.app().add_option("-o,--out", out_path, "static correction artifact to write (railmodal.static)");
 
   return tool.run(argc, argv, [&] {
     railmodal::io::check_destination(out_path, tool.overwrite());
+    railmodal::io::require_schema(fe_path, railmodal::modal::kFeSchema, "--fe");
+    railmodal::io::require_schema(modes_path, railmodal::modal::kModesSchema, "--modes-file");
 
     // 2. Read the physical matrices and the reduced model of the first m modes
     //    (computed from those very matrices).

@@ -20,6 +20,7 @@
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
 #include "modal/reduced_model.hpp"
 #include "modal/static_correction.hpp"
@@ -42,28 +43,37 @@ int main(int argc, char** argv) {
   solver::ContactRadii radii = solver::nominal_wheel_rail_radii();
   auto& app = tool.app();
   app.add_option("--modes-file", modes_file, "rail modes (railmodal.modes)")->required();
-  app.add_option("-m,--modes", modes, "modes kept (0 = all stored)")->check(CLI::NonNegativeNumber);
+  app.add_option("-m,--modes", modes, "modes kept (0 = all stored)")->check(checks::non_negative_integer());
   app.add_option("--static", static_file, "static correction (railmodal.static) for the kept modes and V");
   app.add_option("--roughness", roughness_file, "rail roughness (railmodal.roughness)")->required();
-  app.add_option("-V,--speed", speed, "vehicle speed V (m/s)");
-  app.add_option("--time-step", step, "time step (s)");
-  app.add_option("--duration", duration, "simulated time (s)");
-  app.add_option("--wheel-mass", wheel.mass, "rigid (unsprung) wheel mass (kg)");
-  app.add_option("--preload", wheel.preload, "static wheel load P (N)");
+  app.add_option("-V,--speed", speed, "vehicle speed V (m/s)")->check(checks::non_negative());
+  app.add_option("--time-step", step, "time step (s)")->check(checks::positive());
+  app.add_option("--duration", duration, "simulated time (s)")->check(checks::positive());
+  app.add_option("--wheel-mass", wheel.mass, "rigid (unsprung) wheel mass (kg)")->check(checks::positive());
+  app.add_option("--preload", wheel.preload, "static wheel load P (N)")->check(checks::positive());
   auto* constant_option =
       app.add_option("--hertz-constant", hertz_constant, "K_H (N/m^1.5) instead of the radii")
-          ->default_str("");
-  app.add_option("--wheel-radius", radii.wheel_rolling, "wheel rolling radius (m)");
+          ->default_str("")
+          ->check(checks::positive());
+  app.add_option("--wheel-radius", radii.wheel_rolling, "wheel rolling radius (m)")
+      ->check(checks::positive());
   app.add_option("--wheel-transverse-radius", radii.wheel_transverse,
-                 "wheel tread radius across (m; negative: hollow, inf: conical)");
-  app.add_option("--rail-transverse-radius", radii.rail_transverse, "rail crown radius (m)");
-  app.add_option("--youngs-modulus", youngs_modulus, "Young's modulus of wheel and rail (Pa)");
-  app.add_option("--poisson", poisson, "Poisson's ratio of wheel and rail");
+                 "wheel tread radius across (m; negative: hollow, inf: conical)")
+      ->check(checks::nonzero_or_infinite());
+  app.add_option("--rail-transverse-radius", radii.rail_transverse, "rail crown radius (m)")
+      ->check(checks::nonzero_or_infinite());
+  app.add_option("--youngs-modulus", youngs_modulus, "Young's modulus of wheel and rail (Pa)")
+      ->check(checks::positive());
+  app.add_option("--poisson", poisson, "Poisson's ratio of wheel and rail, in (-1, 0.5)")
+      ->check(checks::in_range(-1.0, 0.5));
   app.add_option("-o,--out", output_file, "contact-force artifact to write (railmodal.contact_force)")
       ->required();
 
   return tool.run(argc, argv, [&] {
     io::check_destination(output_file, tool.overwrite());
+    io::require_schema(modes_file, modal::kModesSchema, "--modes-file");
+    if (!static_file.empty()) io::require_schema(static_file, modal::kStaticSchema, "--static");
+    io::require_schema(roughness_file, solver::roughness_schema, "--roughness");
     const solver::HertzContact contact = constant_option->count()
                                              ? solver::HertzContact(hertz_constant)
                                              : solver::HertzContact(radii, youngs_modulus, poisson);

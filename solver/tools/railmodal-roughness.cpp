@@ -17,6 +17,7 @@
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
 #include "solver/roughness.hpp"
 
@@ -40,25 +41,32 @@ int main(int argc, char** argv) {
   std::int64_t seed = 1;
   std::string spectrum_name = "iso3095", output_file;
   auto& app = tool.app();
-  app.add_option("-L,--length", length, "cyclic length L (m): the profile's period");
-  auto* dx_option =
-      app.add_option("--dx", dx, "sample spacing (m); or give --speed and --time-step")->default_str("");
-  auto* speed_option =
-      app.add_option("-V,--speed", speed, "vehicle speed V (m/s): spacing V·Δt")->default_str("");
-  auto* step_option =
-      app.add_option("--time-step", time_step, "time step Δt (s): spacing V·Δt")->default_str("");
+  app.add_option("-L,--length", length, "cyclic length L (m): the profile's period")
+      ->check(checks::positive());
+  auto* dx_option = app.add_option("--dx", dx, "sample spacing (m); or give --speed and --time-step")
+                        ->default_str("")
+                        ->check(checks::positive());
+  auto* speed_option = app.add_option("-V,--speed", speed, "vehicle speed V (m/s): spacing V·Δt")
+                           ->default_str("")
+                           ->check(checks::positive());
+  auto* step_option = app.add_option("--time-step", time_step, "time step Δt (s): spacing V·Δt")
+                          ->default_str("")
+                          ->check(checks::positive());
   app.add_option("--spectrum", spectrum_name, "iso3095, or a CSV file of wavelength_m,level_dB lines");
-  app.add_option("--level-offset", level_offset, "added to every band level (dB)");
-  app.add_option("--seed", seed, "seed of the random phases (std::mt19937_64), 0 .. 2^63 - 1");
+  app.add_option("--level-offset", level_offset, "added to every band level (dB)")->check(checks::finite());
+  app.add_option("--seed", seed, "seed of the random phases (std::mt19937_64), 0 .. 2^63 - 1")
+      ->check(checks::non_negative_integer());
   auto* filter_option = app.add_option("--contact-filter", patch_length,
                                        "apply the contact filter of a patch of this length 2a (m)")
-                            ->default_str("");
+                            ->default_str("")
+                            ->check(checks::positive());
   app.add_option("-o,--out", output_file, "roughness artifact to write (railmodal.roughness)")->required();
   dx_option->excludes(speed_option)->excludes(step_option);
   speed_option->needs(step_option);
   step_option->needs(speed_option);
 
   return tool.run(argc, argv, [&] {
+    io::check_destination(output_file, tool.overwrite());
     // Values CLI11 accepts but the physics does not: lengths, spacings and speeds must be positive.
     require_positive("--length", length);
     for (const auto& [option, value] : {std::pair{dx_option, dx},

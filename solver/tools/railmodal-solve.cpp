@@ -21,6 +21,7 @@
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
 #include "modal/fe_model.hpp"
 #include "modal/reduced_model.hpp"
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
   auto* modes_option =
       app.add_option("--modes-file", modes_file, "modal model: modes artifact (railmodal.modes)");
   app.add_option("-m,--modes", modes, "modal coordinates kept (0 = all stored)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(checks::non_negative_integer());
   app.add_option("--static", static_file, "static correction (railmodal.static) for the kept modes");
   app.add_option("--scheme", scheme, "decoupled | newmark | dormand-prince")
       ->check(CLI::IsMember({"decoupled", "newmark", "dormand-prince"}));
@@ -57,16 +58,24 @@ int main(int argc, char** argv) {
                  "decoupled: left eigenvectors or the study's pseudoinverse, left | pinv")
       ->check(CLI::IsMember({"left", "pinv"}));
   app.add_option("--max-condition", max_condition,
-                 "decoupled: eigenvalue condition number above which eigenvalues form an exact block");
+                 "decoupled: eigenvalue condition number above which eigenvalues form an exact block")
+      ->check(checks::positive());
   app.add_option("--rel-tol", dormand_prince.relative_tolerance,
-                 "dormand-prince: RelTol (ode45 default 1e-3)");
+                 "dormand-prince: RelTol (ode45 default 1e-3)")
+      ->check(checks::positive());
   app.add_option("--abs-tol", dormand_prince.absolute_tolerance,
-                 "dormand-prince: AbsTol (ode45 default 1e-6)");
+                 "dormand-prince: AbsTol (ode45 default 1e-6)")
+      ->check(checks::positive());
   app.add_option("-o,--out", output_file, "result artifact to write (railmodal.result)")->required();
   fe_option->excludes(modes_option);
 
   return tool.run(argc, argv, [&] {
-    // 2. Read the scenario: speed V, contact load, time grid.
+    // 2. Fail early on an output that cannot be written and on inputs of the wrong kind; read the scenario:
+    //    speed V, contact load, time grid.
+    io::check_destination(output_file, tool.overwrite());
+    if (!fe_file.empty()) io::require_schema(fe_file, modal::kFeSchema, "--fe");
+    if (!modes_file.empty()) io::require_schema(modes_file, modal::kModesSchema, "--modes-file");
+    if (!static_file.empty()) io::require_schema(static_file, modal::kStaticSchema, "--static");
     const solver::Scenario scenario = solver::read_scenario(scenario_file);
     if (fe_file.empty() && modes_file.empty()) throw InputError("give the model: --fe or --modes-file");
     if (!static_file.empty() && modes_file.empty())

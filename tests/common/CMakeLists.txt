@@ -1,4 +1,5 @@
 # railmodal_common: artifact I/O (also read back by h5py/scipy), stage-tool scaffolding, logging.
 railmodal_add_test(common_test
   SOURCES artifact_test.cpp artifact_errors_test.cpp python_interop_test.cpp stage_tool_test.cpp log_test.cpp
+          option_checks_test.cpp
   LIBS railmodal_common hdf5::hdf5)

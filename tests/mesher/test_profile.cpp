@@ -175,6 +175,25 @@ TEST(ProfileErrors, SegmentFields) {
                {"start"});
 }
 
+// A value of the wrong TOML type: the message names the key, the expected and the found type.
+TEST(ProfileErrors, WrongTypeSaysWhatWasFound) {
+  expect_error("format = \"railmodal.rail_profile\"\nformat_version = 1\nunits = 1\n",
+               {"units", "must be a string", "found integer 1"});
+  expect_error("format = \"railmodal.rail_profile\"\nformat_version = \"1\"\n",
+               {"format_version", "must be 1 (an integer)", "found string '1'"});
+  expect_error(kHeader + "tolerance = \"small\"\nsymmetry = \"none\"\n",
+               {"tolerance", "positive number", "found string 'small'"});
+  const std::string mirror = kHeader + "symmetry = \"mirror\"\nstart = [0, 0]\n";
+  expect_error(mirror + "segments = [ { type = 2, end = [1, 1] } ]\n",
+               {"segment 1", "'type' must be a string", "found integer 2"});
+  expect_error(mirror + "segments = [ { type = \"line\", end = [1, \"z\"] } ]\n",
+               {"segment 1", "'end'", "found string 'z'"});
+  expect_error(mirror + "segments = [ { type = \"line\", end = 5 } ]\n",
+               {"segment 1", "'end'", "found integer 5"});
+  expect_error(mirror + "segments = [ { type = \"line\", end = [20, 0], corner = \"yes\" } ]\n",
+               {"'corner'", "boolean", "found string 'yes'"});
+}
+
 TEST(ProfileErrors, ArcRadius) {
   const std::string mirror = kHeader + "symmetry = \"mirror\"\nstart = [0, 0]\n";
   // End 0.05 mm farther from the centre than the start (tolerance 0.01 mm).

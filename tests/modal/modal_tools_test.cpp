@@ -168,9 +168,12 @@ TEST_F(ModalTools, EigsSelectsByFrequency) {
 }
 
 TEST_F(ModalTools, EachToolRejectsABadInput) {
-  expect_rejected("mesh-beam", "--elements 0", "number of elements");
+  expect_rejected("mesh-beam", "--elements 0", "--elements: 0: must be a positive integer");
+  expect_rejected("mesh-beam", "--elements 3", "number of elements");
   expect_rejected("assemble", "--mesh " + path("beam.modes.h5"), path("beam.modes.h5"));  // wrong schema
-  expect_rejected("eigs", "--fe " + path("beam.fe.h5") + " --modes 0", "0 modes requested");
+  expect_rejected("eigs", "--fe " + path("beam.fe.h5") + " --modes 0",
+                  "--modes: 0: must be a positive integer");
+  expect_rejected("eigs", "--fe " + path("beam.fe.h5") + " --modes 1000", "1000 modes requested");
   expect_rejected(
       "static",
       "--fe " + path("beam.fe.h5") + " --modes-file " + path("beam.modes.h5") + " --modes 201 --speed 1",
