@@ -5,6 +5,7 @@ add_library(railmodal_common
   interrupt.cpp
   hdf5_util.cpp
   log.cpp
+  option_checks.cpp
   resources.cpp
   stage_tool.cpp
 )
