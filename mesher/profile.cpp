@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/toml_keys.hpp"
 
 namespace railmodal::mesher {
 
@@ -20,6 +21,31 @@ constexpr int kFormatVersion = 1;
 constexpr double kDefaultTolerance_mm = 0.01;  // the DATA.md §2 reconstruction holds the points to 0.01 mm
 constexpr double kDefaultTangency_deg = 0.5;   // its fitted arcs meet with kinks below 0.2°
 constexpr double kPi = std::numbers::pi;
+
+// Every key a profile file may hold (docs/profile-format.md); any other is an error naming it.
+const std::vector<toml_keys::Key>& profile_keys() {
+  static const std::vector<toml_keys::Key> keys = {
+      "format",
+      "format_version",
+      "name",
+      "units",
+      "symmetry",
+      "tolerance",
+      "tangency_tolerance_deg",
+      "check_size",
+      "start",
+      {"segments", {"type", "end", "centre", "radius", "direction", "corner"}, "segment"},
+      "points",
+      "points_file",
+  };
+  return keys;
+}
+
+// The plausible height of a rail section, foot bottom to crown top: from 50 mm (the smallest light and
+// crane rails: DIN 536 A45 is 55 mm tall, the lightest flat-bottom light rails about 50 mm) to 400 mm
+// (more than twice the tallest rails in use: grooved tram rails such as 60R2 and heavy-haul rails are
+// 180–190 mm). A profile given in the wrong unit is off by a factor of 1000 and lands far outside.
+constexpr double kMinRailHeight = 0.050, kMaxRailHeight = 0.400;
 
 double cross(const Point2& a, const Point2& b) {
   return a.x() * b.y() - a.y() * b.x();
@@ -208,6 +234,9 @@ std::vector<ProfileSegment> read_segments(const toml::table& root, const Toleran
     const Point2 end = read_point(entry->get("end"), ctx, label, "end", tol.unit);
     if ((end - cursor).norm() <= tol.length) ctx.fail(label, "zero length: it ends where it starts");
     if (type == "line") {
+      for (const char* arc_key : {"centre", "radius", "direction"})
+        if (entry->contains(arc_key))
+          ctx.fail(label + " (line)", std::string("'") + arc_key + "' is for arcs only (type = \"arc\")");
       segments.push_back(make_line(cursor, end, index));
     } else if (type == "arc") {
       const Point2 centre = read_point(entry->get("centre"), ctx, label + " (arc)", "centre", tol.unit);
@@ -464,6 +493,52 @@ std::vector<ProfileSegment> mirror_to_closed(const std::vector<ProfileSegment>& 
   return outline;
 }
 
+// The start and end points of a segment profile as given (m), skipping malformed entries (read_segments
+// reports them): the section's height to within the sagitta of an arc over the crown (a mirror half ends
+// on the crown top), ample for a check against a factor of 1000.
+std::vector<Point2> given_points(const toml::table& root, double unit) {
+  std::vector<Point2> points;
+  auto add = [&](const toml::node* node) {
+    const toml::array* p = node ? node->as_array() : nullptr;
+    if (!p || p->size() != 2) return;
+    const auto y = (*p)[0].value<double>(), z = (*p)[1].value<double>();
+    if (y && z && std::isfinite(*y) && std::isfinite(*z)) points.emplace_back(*y * unit, *z * unit);
+  };
+  add(root.get("start"));
+  if (const toml::array* list = root.get_as<toml::array>("segments"))
+    for (const toml::node& entry : *list)
+      if (const toml::table* segment = entry.as_table()) add(segment->get("end"));
+  return points;
+}
+
+// A section whose height (z range of its points, m) lies outside [kMinRailHeight, kMaxRailHeight] is
+// refused, naming the unit that would have made it a rail (the other of "mm" and "m" when that one lands
+// in the range).
+void check_rail_height(const std::vector<Point2>& points, const std::string& units, const Context& ctx) {
+  if (points.size() < 2) return;  // the outline checks report it
+  double bottom = points.front().y(), top = bottom;
+  for (const Point2& p : points) {
+    bottom = std::min(bottom, p.y());
+    top = std::max(top, p.y());
+  }
+  const double height = top - bottom;
+  if (height >= kMinRailHeight && height <= kMaxRailHeight) return;
+  std::ostringstream msg;
+  msg.precision(4);
+  const bool metres = units == "m";
+  const double rescaled = metres ? height * 1e-3 : height * 1e3;  // the same numbers in the other unit
+  msg << "the section is " << (metres ? height : height * 1e3) << (metres ? " m" : " mm")
+      << " tall in units = \"" << units << "\"";
+  if (rescaled >= kMinRailHeight && rescaled <= kMaxRailHeight) {
+    msg << "; its coordinates look like "
+        << (metres ? "millimetres (units = \"mm\")" : "metres (units = \"m\")");
+  } else {
+    msg << ", outside the " << kMinRailHeight * 1e3 << "–" << kMaxRailHeight * 1e3
+        << " mm of a rail section (check_size = false meshes it anyway)";
+  }
+  throw InputError(ctx.source + ": " + msg.str());
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- segment geometry
@@ -605,7 +680,9 @@ Profile parse_profile(const std::string& text, const std::string& source,
     ctx.fail(msg.str(), std::string(e.description()));
   }
 
-  // 1. Header: format, units, symmetry, tolerances.
+  // 1. No key the reader does not know (a misspelt optional key would silently take its default); then
+  //    the header: format, units, symmetry, tolerances.
+  toml_keys::reject_unknown_keys(root, profile_keys(), source);
   if (read_string(root, "format", ctx, "format") != kFormat)
     ctx.fail("format", std::string("must be \"") + kFormat + "\"");
   const toml::node* version = root.get("format_version");
@@ -640,9 +717,21 @@ Profile parse_profile(const std::string& text, const std::string& source,
   if (has_segments == has_points)
     ctx.fail("segments", "give exactly one of 'segments' or 'points'/'points_file'");
   profile.from_points = has_points;
-  std::vector<ProfileSegment> chain = has_segments ? read_segments(root, tol, ctx)
-                                                   : polyline(read_points(root, base_dir, tol.unit, ctx),
-                                                              !profile.mirror_symmetric, tol, ctx);
+  if (has_points && root.contains("start")) ctx.fail("start", "is for 'segments' only, not for a point list");
+  // A plausible rail size first (unless check_size = false: test shapes, scale models): a profile in the
+  // wrong unit would otherwise fail the tolerance checks below with a less helpful message.
+  const toml::node* check_size = root.get("check_size");
+  if (check_size && !check_size->is_boolean()) ctx.fail("check_size", "must be true or false");
+  const bool size_checked = !check_size || check_size->value_or(true);
+  std::vector<ProfileSegment> chain;
+  if (has_segments) {
+    if (size_checked) check_rail_height(given_points(root, tol.unit), units, ctx);
+    chain = read_segments(root, tol, ctx);
+  } else {
+    const std::vector<Point2> points = read_points(root, base_dir, tol.unit, ctx);
+    if (size_checked) check_rail_height(points, units, ctx);
+    chain = polyline(points, !profile.mirror_symmetric, tol, ctx);
+  }
 
   // 3. Closure (or the mirror axis), orientation, tangency, no self-intersection.
   const bool closed = !profile.mirror_symmetric;

@@ -4,9 +4,30 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "common/toml_keys.hpp"
 
 namespace railmodal::solver {
 namespace {
+
+// Every key a scenario may hold (docs/usage.md, "Scenario files"); any other is an error.
+const std::vector<toml_keys::Key>& scenario_keys() {
+  static const std::vector<toml_keys::Key> keys = {
+      "speed",
+      {"load", {"type", "force", "file", "direction", "subtract_preload"}},
+      {"time", {"end", "step", "output_interval"}},
+  };
+  return keys;
+}
+
+// A [load] key of the other load type would be ignored: refused instead.
+void reject_keys_of_other_type(const toml::table& load, const std::vector<std::string>& keys,
+                               const std::string& other_type, const std::string& type,
+                               const std::string& file) {
+  for (const std::string& key : keys)
+    if (load.contains(key))
+      throw InputError(file + ": key 'load." + key + "' is only for type = \"" + other_type +
+                       "\" (this load is \"" + type + "\")");
+}
 
 // A required positive, finite number at `key` of `table`, named `section.key` in errors.
 double positive_number(const toml::table& table, const std::string& section, const std::string& key,
@@ -75,6 +96,7 @@ Scenario read_scenario(const std::filesystem::path& path) {
     throw InputError(file + ":" + std::to_string(error.source().begin.line) + ": " +
                      std::string(error.description()));
   }
+  toml_keys::reject_unknown_keys(root, scenario_keys(), file);
   Scenario scenario;
   const auto speed = root["speed"].value<double>();
   if (!speed || !std::isfinite(*speed) || *speed < 0.0)
@@ -85,9 +107,11 @@ Scenario read_scenario(const std::filesystem::path& path) {
   const std::string kind = load["type"].value_or(std::string{});
   if (kind == "constant") {
     scenario.load_kind = LoadKind::constant;
+    reject_keys_of_other_type(load, {"file", "direction", "subtract_preload"}, "series", kind, file);
     scenario.force = number_array(load, "force", "N per loaded DOF", file);
   } else if (kind == "series") {
     scenario.load_kind = LoadKind::series;
+    reject_keys_of_other_type(load, {"force"}, "constant", kind, file);
     read_series_load(load, path, scenario);
   } else {
     throw InputError(file + ": field 'load.type' must be \"constant\" or \"series\", found \"" + kind + "\"");

@@ -72,7 +72,7 @@ TEST_F(MeshRailTool, WritesArtifactAndMsh) {
 TEST_F(MeshRailTool, BadProfileWritesNothing) {
   const fs::path profile = dir_ / "open.toml";
   std::ofstream(profile) << "format = \"railmodal.rail_profile\"\nformat_version = 1\nunits = \"mm\"\n"
-                            "symmetry = \"none\"\nstart = [0, 0]\nsegments = [\n"
+                            "check_size = false\nsymmetry = \"none\"\nstart = [0, 0]\nsegments = [\n"
                             "  { type = \"line\", end = [20, 0] },\n"
                             "  { type = \"line\", end = [20, 20], corner = true },\n"
                             "  { type = \"line\", end = [0, 21], corner = true },\n]\n";
@@ -85,4 +85,41 @@ TEST_F(MeshRailTool, BadProfileWritesNothing) {
   EXPECT_EQ(std::count(r.errors.begin(), r.errors.end(), '\n'), 1) << r.errors;
   EXPECT_FALSE(fs::exists(dir_ / "bad.mesh.h5"));
   EXPECT_FALSE(fs::exists(dir_ / "bad.msh"));
+}
+
+// Each probe: one line naming the file and the problem, exit status 2, neither file written.
+class MeshRailToolProbe : public MeshRailTool {
+ protected:
+  void expect_refused(const std::string& profile_text, const std::string& expected) {
+    const fs::path profile = dir_ / "probe.toml";
+    std::ofstream(profile) << profile_text;
+    const ToolRun r = run(dir_, "-q -p " + profile.string() + " -o " + (dir_ / "probe.mesh.h5").string());
+    EXPECT_EQ(r.status, 2) << r.errors;
+    EXPECT_NE(r.errors.find("railmodal-mesh-rail: error: " + profile.string() + ": " + expected),
+              std::string::npos)
+        << r.errors;
+    EXPECT_EQ(std::count(r.errors.begin(), r.errors.end(), '\n'), 1) << r.errors;
+    EXPECT_FALSE(fs::exists(dir_ / "probe.mesh.h5"));
+    EXPECT_FALSE(fs::exists(dir_ / "probe.msh"));
+  }
+  static std::string uic60() {
+    std::ifstream in(kUic60);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+};
+
+TEST_F(MeshRailToolProbe, MillimetresInUnitsM) {
+  std::string text = uic60();
+  text.replace(text.find("units = \"mm\""), 12, "units = \"m\"");
+  expect_refused(text,
+                 "the section is 172 m tall in units = \"m\"; its coordinates look like millimetres "
+                 "(units = \"mm\")");
+}
+
+TEST_F(MeshRailToolProbe, MisspeltKey) {
+  std::string text = uic60();
+  text.replace(text.find("tangency_tolerance_deg"), 22, "tangency_tolerance");
+  expect_refused(text,
+                 "unknown key 'tangency_tolerance' at the top level (did you mean "
+                 "'tangency_tolerance_deg'?)");
 }

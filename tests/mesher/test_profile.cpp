@@ -19,10 +19,12 @@ const std::filesystem::path kSource = RAILMODAL_SOURCE_DIR;
 const std::filesystem::path kUic60 = kSource / "mesher/profiles/uic60.toml";
 const std::filesystem::path kReferenceOutline = "/work/shared/reference/uic60_outline_mm.csv";
 
-const std::string kHeader = R"(format = "railmodal.rail_profile"
+// The test shapes are smaller than any rail: check_size = false lets them through the size check.
+const std::string kRailHeader = R"(format = "railmodal.rail_profile"
 format_version = 1
 units = "mm"
 )";
+const std::string kHeader = kRailHeader + "check_size = false\n";
 
 // A 40 x 20 mm rectangle given as a mirror half, the smallest valid segment profile.
 std::string rectangle_half(const std::string& extra_segment_fields = "") {
@@ -247,4 +249,46 @@ segments = [ { type = "line", end = [20, 0] }, { type = "line", end = [20, 20], 
   expect_error(kHeader + "symmetry = \"none\"\npoints = [[0, 0], [10, 0]]\n", {"at least 3 points"});
   expect_error(kHeader + "symmetry = \"none\"\npoints_file = \"/nonexistent/p.csv\"\n",
                {"points_file", "cannot open"});
+}
+
+// A misspelt optional key would be ignored and its default used (an arc's `direction` the shorter way
+// round, the default tolerance): every unknown key is refused, naming the file, the entry and the key meant.
+TEST(ProfileErrors, UnknownKeys) {
+  const std::string mirror = kHeader + "symmetry = \"mirror\"\nstart = [0, 0]\n";
+  expect_error(mirror +
+                   "segments = [ { type = \"line\", end = [20, 0] },\n"
+                   "  { type = \"arc\", centre = [0, 0], end = [0, 20], directon = \"cw\" } ]\n",
+               {"unknown key 'directon' in segment 2 (did you mean 'direction'?)"});
+  expect_error(kHeader + "tolerence = 0.02\nsymmetry = \"none\"\npoints = [[0, 0], [10, 0], [0, 10]]\n",
+               {"unknown key 'tolerence' at the top level (did you mean 'tolerance'?)"});
+  expect_error(kHeader + "symmetry = \"none\"\npoints = [[0, 0], [10, 0], [0, 10]]\nsmoothing = 2\n",
+               {"unknown key 'smoothing' at the top level"});
+  // Keys of the other segment type or outline form would be ignored as silently.
+  expect_error(mirror + "segments = [ { type = \"line\", end = [20, 0], radius = 3 } ]\n",
+               {"segment 1 (line)", "'radius' is for arcs only"});
+  expect_error(kHeader + "symmetry = \"none\"\nstart = [0, 0]\npoints = [[0, 0], [10, 0], [0, 10]]\n",
+               {"start", "for 'segments' only"});
+}
+
+// A profile in units = "m" whose numbers are millimetres would mesh a rail 172 m tall; one in "mm" whose
+// numbers are metres a rail 0.15 mm tall. Both are refused, naming the unit meant.
+TEST(ProfileErrors, SizeOutsideThatOfARail) {
+  std::ifstream in(kUic60);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t units = text.find("units = \"mm\"");
+  ASSERT_NE(units, std::string::npos);
+  text.replace(units, 12, "units = \"m\"");
+  expect_error(text, {"the section is 172 m tall in units = \"m\"; its coordinates look like millimetres "
+                      "(units = \"mm\")"});
+  const std::string metres_as_mm =
+      kRailHeader + "symmetry = \"none\"\npoints = [[-0.07, 0], [0.07, 0], [0.07, 0.15], [-0.07, 0.15]]\n";
+  expect_error(metres_as_mm, {"the section is 0.15 mm tall in units = \"mm\"; its coordinates look like "
+                              "metres (units = \"m\")"});
+  // Neither unit makes a rail of a 2 mm high bar: the message gives the range and the override.
+  const std::string bar = kRailHeader + "symmetry = \"none\"\npoints = [[-5, 0], [5, 0], [5, 2], [-5, 2]]\n";
+  expect_error(bar, {"2 mm tall", "outside the 50–400 mm of a rail section", "check_size = false"});
+  EXPECT_NO_THROW(
+      rm::parse_profile(kRailHeader + "check_size = false\n" + bar.substr(kRailHeader.size()), "bar.toml"));
+  expect_error(kRailHeader + "check_size = \"no\"\n" + bar.substr(kRailHeader.size()),
+               {"check_size", "true or false"});
 }

@@ -19,7 +19,9 @@ using std::numbers::pi;
 
 namespace {
 
-const std::string kHeader = "format = \"railmodal.rail_profile\"\nformat_version = 1\nunits = \"m\"\n";
+// The test shapes are smaller than any rail: check_size = false lets them through the size check.
+const std::string kHeader =
+    "format = \"railmodal.rail_profile\"\nformat_version = 1\nunits = \"m\"\ncheck_size = false\n";
 
 // Width b (along y) by height h, as a mirror half.
 rm::Profile rectangle(double b, double h) {

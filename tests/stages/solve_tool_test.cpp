@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <filesystem>
 
 #include "common/artifact.hpp"
 #include "tests/common/scratch_dir.hpp"
@@ -184,6 +186,63 @@ TEST_F(SolveToolTest, NamesTheSeriesFileAndDirection) {
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.errors.find("none.h5"), std::string::npos) << missing.errors;
   EXPECT_FALSE(std::filesystem::exists(file("r.h5")));
+}
+
+// A misspelt key would be ignored and its default used: `subtract_prelaod = false` would keep the preload
+// subtracted. Every unknown key is refused on one line naming the file, the key, its table and the key meant.
+TEST_F(SolveToolTest, RejectsAnUnknownScenarioKeyNamingTheKeyMeant) {
+  write_scenario("typo.toml",
+                 "speed = 50\n[load]\ntype = \"series\"\nfile = \"none.h5\"\ndirection = [-1.0]\n"
+                 "subtract_prelaod = false\n[time]\nend = 0.001\nstep = 1e-5\n");
+  const ToolRun typo = run(solve("typo.toml", "--modes-file " + modes_file(), "r.h5"));
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_NE(typo.errors.find(file("typo.toml").string() +
+                             ": unknown key 'subtract_prelaod' in [load] (did you mean 'subtract_preload'?)"),
+            std::string::npos)
+      << typo.errors;
+  EXPECT_EQ(std::count(typo.errors.begin(), typo.errors.end(), '\n'), 1) << typo.errors;
+  EXPECT_FALSE(std::filesystem::exists(file("r.h5")));
+
+  write_scenario("top.toml",
+                 "speed = 50\noutput_interval = 1e-5\n[load]\ntype = \"constant\"\nforce = [-1e4]\n"
+                 "[time]\nend = 0.001\nstep = 1e-5\n");
+  const ToolRun top = run(solve("top.toml", "--modes-file " + modes_file(), "r.h5"));
+  EXPECT_EQ(top.status, 2);
+  EXPECT_NE(top.errors.find("unknown key 'output_interval' at the top level ('output_interval' belongs in "
+                            "[time])"),
+            std::string::npos)
+      << top.errors;
+  EXPECT_FALSE(std::filesystem::exists(file("r.h5")));
+}
+
+// A key of the other load type would be ignored as silently: a constant load's `direction`.
+TEST_F(SolveToolTest, RejectsAKeyOfTheOtherLoadType) {
+  write_scenario("mixed.toml",
+                 "speed = 50\n[load]\ntype = \"constant\"\nforce = [-1e4]\ndirection = [1.0]\n"
+                 "[time]\nend = 0.001\nstep = 1e-5\n");
+  const ToolRun mixed = run(solve("mixed.toml", "--modes-file " + modes_file(), "r.h5"));
+  EXPECT_EQ(mixed.status, 2);
+  EXPECT_NE(mixed.errors.find("mixed.toml: key 'load.direction' is only for type = \"series\""),
+            std::string::npos)
+      << mixed.errors;
+  EXPECT_FALSE(std::filesystem::exists(file("r.h5")));
+}
+
+// Every scenario the pipelines ship parses under the strict key check (the study's scenario is written by
+// pipelines/Makefile and run in rail_pipeline_test's plans; its keys are the series keys above).
+TEST_F(SolveToolTest, ShippedScenariosParse) {
+  for (const char* name : {"beam1d.toml", "beam1d-window.toml"}) {
+    const std::string scenario = std::string(RAILMODAL_SOURCE_DIR) + "/pipelines/cases/" + name;
+    std::filesystem::copy_file(scenario, file(name));
+    // Shortened to a few steps: only the parse matters here.
+    std::string text = read_text(file(name));
+    text.replace(text.find("end = "), text.find('\n', text.find("end = ")) - text.find("end = "),
+                 "end = 1e-4");
+    write_scenario(name, text);
+    const ToolRun solved =
+        run(solve(name, "--modes-file " + modes_file() + " --modes 5", std::string(name) + ".result.h5"));
+    EXPECT_EQ(solved.status, 0) << name << ": " << solved.errors;
+  }
 }
 
 TEST_F(SolveToolTest, RejectsAModelFileOfAnotherSchema) {
