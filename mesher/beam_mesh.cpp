@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "common/artifact.hpp"
 #include "common/error.hpp"
@@ -107,13 +108,59 @@ BeamMesh read_beam_mesh(const std::filesystem::path& path) {
   mesh.elements.col(0) = first;
   mesh.elements.col(1) = second;
   mesh.contact_node = contact(0);
-  for (Eigen::Index e = 0; e < mesh.element_count(); ++e) {
-    if (!(mesh.element_length(e) > 0.0)) {
-      throw InputError("file '" + path.string() + "', datasets 'elements/*': element " + std::to_string(e) +
-                       " has non-positive length (nodes out of order or coincident)");
+  validate_geometry(mesh, "file '" + path.string() + "'");
+  return mesh;
+}
+
+void validate_geometry(const BeamMesh& mesh, const std::string& source) {
+  // Coincident nodes: closer than 1e-9 L, far below any element a mesher makes on purpose (1 cm on a 42 m
+  // rail is 2.4e-4 L) and far above the round-off of stored coordinates (1e-16 L).
+  const double tolerance = 1e-9 * mesh.length;
+  const Eigen::Index n = mesh.node_count();
+  auto at = [&](Eigen::Index i) { return log::cat("node ", i, " (x = ", mesh.x(i), " m)"); };
+  for (Eigen::Index i = 0; i + 1 < n; ++i) {
+    const double gap = mesh.x(i + 1) - mesh.x(i);
+    if (!(gap > tolerance)) {
+      throw InputError(source + ", dataset 'nodes/x': " + at(i + 1) +
+                       (std::abs(gap) <= tolerance
+                            ? log::cat(" coincides with ", at(i), " (within ", tolerance, " m = 1e-9 L)")
+                            : log::cat(" lies before ", at(i), "; nodes must be numbered in increasing x")));
     }
   }
-  return mesh;
+  if (mesh.cyclic && !(mesh.x(n - 1) - mesh.x(0) < mesh.length - tolerance)) {
+    throw InputError(source + ", dataset 'nodes/x': the nodes span " + log::cat(mesh.x(n - 1) - mesh.x(0)) +
+                     " m, not less than the cyclic length L = " + log::cat(mesh.length) +
+                     " m (the last node would meet the first)");
+  }
+  // Gap i lies between nodes i and i + 1; gap n − 1 is a cyclic mesh's closure from the last node to node 0.
+  const Eigen::Index gaps = mesh.cyclic ? n : n - 1;
+  std::vector<Eigen::Index> element_of_gap(static_cast<std::size_t>(gaps), -1);
+  const std::string datasets = source + ", datasets 'elements/first_node', 'elements/second_node': element ";
+  for (Eigen::Index e = 0; e < mesh.element_count(); ++e) {
+    const int a = mesh.elements(e, 0), b = mesh.elements(e, 1);
+    const std::string element = log::cat(e, " (nodes ", a, " -> ", b, ")");
+    if (a == b) throw InputError(datasets + element + " has zero length: it joins a node to itself");
+    Eigen::Index gap = -1;
+    if (b == a + 1) {
+      gap = a;
+    } else if (mesh.cyclic && a == n - 1 && b == 0) {
+      gap = n - 1;
+    } else {
+      throw InputError(datasets + element +
+                       " does not join neighbouring nodes (first node i, second node i + 1" +
+                       (mesh.cyclic ? std::string(", or the last node and node 0 to close the cycle)")
+                                    : std::string(")")));
+    }
+    Eigen::Index& owner = element_of_gap[static_cast<std::size_t>(gap)];
+    if (owner >= 0)
+      throw InputError(datasets + element + " doubles element " + log::cat(owner) + " over the same span");
+    owner = e;
+  }
+  for (Eigen::Index gap = 0; gap < gaps; ++gap) {
+    if (element_of_gap[static_cast<std::size_t>(gap)] < 0)
+      throw InputError(source + ", datasets 'elements/*': no element joins node " + log::cat(gap) +
+                       " to node " + log::cat((gap + 1) % n) + " (the beam is cut there)");
+  }
 }
 
 }  // namespace railmodal::mesher

@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace railmodal::io {
@@ -44,11 +45,20 @@ BeamMesh uniform_cyclic_mesh(double length, int elements);
 // outside [−L/2, L/2].
 Eigen::VectorXi nearest_nodes(const BeamMesh& mesh, const std::vector<double>& positions);
 
+// The geometry rules of a beam mesh (docs/artifacts.md, railmodal.beam_mesh): nodes numbered in strictly
+// increasing x, no two within 1e-9 L of each other; every element joins two neighbouring nodes i, i + 1
+// (a cyclic mesh's closing element the last node and node 0, over x₀ − x_last + L), each gap exactly
+// once; a cyclic mesh's nodes span less than L. Anything else would be assembled into a wrong beam (an
+// element running backwards across a cyclic mesh wraps round to nearly L and doubles the mass).
+// InputError "<source>, dataset ...: node/element i ..." naming the first defect. Node indices must be in
+// range already.
+void validate_geometry(const BeamMesh& mesh, const std::string& source);
+
 // Writes every dataset and root attribute of railmodal.beam_mesh.
 void write_beam_mesh(const BeamMesh& mesh, io::ArtifactWriter& writer);
 
 // Reads and validates a railmodal.beam_mesh artifact (InputError naming the
-// file and dataset for a wrong schema, an index out of range, a degenerate element...).
+// file and dataset for a wrong schema, an index out of range, any defect of validate_geometry...).
 BeamMesh read_beam_mesh(const std::filesystem::path& path);
 
 }  // namespace railmodal::mesher

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <string>
 #include <vector>
 
 #include "mesher/section_mesh.hpp"
@@ -87,6 +88,14 @@ struct RailMeshQuality {
 // Checks every element's Jacobian (20-node shape functions, at its nodes and 3x3x3 Gauss points) and
 // integrates the volume. NumericalError naming the element if any det J ≤ 0.
 RailMeshQuality check_quality(const RailMesh& mesh);
+
+// The geometry rules a rail mesh must meet before it is assembled (docs/artifacts.md, railmodal.rail_mesh):
+// stations strictly increasing (no zero-length layer); every element 20 distinct nodes and det J > 0 at
+// its 8 corners and 3x3x3 Gauss points (not inverted, folded or flat); no two nodes at one position
+// (within 1e-9 of the mesh's extent; modulo L along x for a cyclic mesh). InputError "<source>, dataset
+// '...': element/node i ..." naming the first defect. Indices must be in range already. Cost: ~35
+// Jacobians per element and one hashed pass over the nodes, a few per cent of the assembly.
+void validate_geometry(const RailMesh& mesh, const std::string& source);
 
 // min det J / max det J of one element over its nodes and 3x3x3 Gauss points.
 double hex_jacobian_ratio(const RailMesh& mesh, Eigen::Index element);

@@ -155,6 +155,7 @@ RailMesh read_rail_mesh(const std::filesystem::path& path) {
       std::abs(m.stations[m.stations.size() - 1] - m.stations[0] - m.length) > 1e-9 * m.length)
     r.fail("stations/x", "does not span the length L");
   require_elements_within_layers(m, r);
+  validate_geometry(m, "file '" + path.string() + "'");
   return m;
 }
 

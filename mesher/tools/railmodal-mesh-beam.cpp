@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
                            mesh.output_nodes(i), " at x = ", mesh.x(mesh.output_nodes(i)), " m");
     }
 
-    // 4. Write the artifact.
+    // 4. Write the artifact (checked as its readers check it).
+    railmodal::mesher::validate_geometry(mesh, "railmodal-mesh-beam output");
     auto out = tool.create_artifact(out_path, railmodal::mesher::kBeamMeshSchema,
                                     railmodal::mesher::kBeamMeshSchemaVersion, {});
     railmodal::mesher::write_beam_mesh(mesh, out);

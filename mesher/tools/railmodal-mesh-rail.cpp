@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
          quality.max_element_length, " m, min scaled Jacobian ", quality.min_scaled_jacobian, ", volume ",
          quality.volume, " m³ (A L ", props.area * grading.length, ")");
 
-    // 7. The artifact and the gmsh file.
+    // 7. The artifact (checked as its readers check it) and the gmsh file.
+    rm::validate_geometry(mesh, "railmodal-mesh-rail output");
     auto out =
         tool.create_artifact(out_path, rm::kRailMeshSchema, rm::kRailMeshSchemaVersion, {profile_path});
     rm::write_rail_mesh(mesh, {profile.name, props, quality}, out);

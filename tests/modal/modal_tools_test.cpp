@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -194,6 +195,65 @@ TEST_F(ModalTools, RefusesToReplaceAnArtifactWithoutOverwrite) {
   EXPECT_EQ(run("mesh-beam", "-o " + path("again.mesh.h5")), 2);
   EXPECT_NE(last_error().find("again.mesh.h5"), std::string::npos) << last_error();
   EXPECT_EQ(run("mesh-beam", "--overwrite -o " + path("again.mesh.h5")), 0);
+}
+
+// A beam mesh with its nodes out of order used to assemble: on a cyclic mesh an element running backwards
+// wraps round to nearly L, doubling the mass. Each geometry defect is refused, naming file, node or element.
+class BeamMeshGeometry : public ModalTools {
+ protected:
+  // A 10-element cyclic beam of 10 m after `edit`, written without checks and handed to railmodal-assemble.
+  template <class Edit>
+  static void expect_refused(Edit edit, const std::string& expected) {
+    mesher::BeamMesh mesh = mesher::uniform_cyclic_mesh(10.0, 10);
+    edit(mesh);
+    {
+      io::ArtifactWriter writer(path("bad.mesh.h5"), mesher::kBeamMeshSchema, mesher::kBeamMeshSchemaVersion,
+                                "mesh-beam", {}, {}, io::Overwrite::replace);
+      mesher::write_beam_mesh(mesh, writer);
+      writer.commit();
+    }
+    expect_rejected("assemble", "--mesh " + path("bad.mesh.h5"),
+                    "file '" + path("bad.mesh.h5") + "', " + expected);
+    const std::string error = last_error();
+    EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
+  }
+};
+
+TEST_F(BeamMeshGeometry, NodesOutOfOrder) {
+  expect_refused([](mesher::BeamMesh& m) { std::swap(m.x(3), m.x(4)); },
+                 "dataset 'nodes/x': node 4 (x = -2 m) lies before node 3 (x = -1 m); nodes must be numbered "
+                 "in increasing x");
+}
+
+TEST_F(BeamMeshGeometry, CoincidentNodes) {
+  expect_refused(
+      [](mesher::BeamMesh& m) { m.x(4) = m.x(3) + 1e-12; },
+      "dataset 'nodes/x': node 4 (x = -2 m) coincides with node 3 (x = -2 m) (within 1e-08 m = 1e-9 L)");
+}
+
+TEST_F(BeamMeshGeometry, ElementNotJoiningNeighbours) {
+  expect_refused([](mesher::BeamMesh& m) { m.elements(5, 1) = 7; },
+                 "datasets 'elements/first_node', 'elements/second_node': element 5 (nodes 5 -> 7) does not "
+                 "join neighbouring nodes");
+}
+
+TEST_F(BeamMeshGeometry, ZeroLengthElement) {
+  expect_refused([](mesher::BeamMesh& m) { m.elements(5, 1) = 5; },
+                 "datasets 'elements/first_node', 'elements/second_node': element 5 (nodes 5 -> 5) has zero "
+                 "length: it joins a node to itself");
+}
+
+TEST_F(BeamMeshGeometry, DoubledElementAndGap) {
+  expect_refused([](mesher::BeamMesh& m) { m.elements.row(5) = m.elements.row(4); },
+                 "datasets 'elements/first_node', 'elements/second_node': element 5 (nodes 4 -> 5) doubles "
+                 "element 4 over the same span");
+  expect_refused(
+      [](mesher::BeamMesh& m) {
+        mesher::ElementNodes kept(9, 2);
+        kept << m.elements.topRows(5), m.elements.bottomRows(4);  // element 5 (nodes 5 -> 6) left out
+        m.elements = kept;
+      },
+      "datasets 'elements/*': no element joins node 5 to node 6 (the beam is cut there)");
 }
 
 }  // namespace

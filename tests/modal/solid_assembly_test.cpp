@@ -411,3 +411,92 @@ TEST(SolidAssembly, AssembleToolDispatchesOnTheRailMeshSchema) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.fe.h5"));
   std::filesystem::remove_all(dir);
 }
+
+// ---------------------------------------------------------------- mesh geometry checks of railmodal-assemble
+
+namespace {
+
+// A small cyclic bar written as a rail mesh artifact after `edit`, assembled: each defect is refused on one
+// line (exit status 2) naming the file, the element or node and the problem, and no FE artifact is written.
+class AssembleRefusesBadGeometry : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("railmodal-geometry-" + std::string(test->name()) + "-" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir_);
+    mesh_ = rectangle_bar(0.1, 0.15, 2, 2, 1.0, 4, true);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  void expect_refused(const std::string& expected) {
+    const std::string mesh = (dir_ / "bad.mesh.h5").string(), fe = (dir_ / "bad.fe.h5").string();
+    {
+      railmodal::io::ArtifactWriter w(mesh, rm::kRailMeshSchema, rm::kRailMeshSchemaVersion, "mesh-rail",
+                                      nlohmann::json::object(), {}, railmodal::io::Overwrite::replace);
+      rm::write_rail_mesh(mesh_, {"bar", {}, {}}, w);
+      w.commit();
+    }
+    const std::string log = (dir_ / "stderr.txt").string();
+    EXPECT_EQ(run_tool("assemble", "--mesh " + mesh + " -o " + fe, log), 2);
+    std::ifstream in(log);
+    const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(message.find("railmodal-assemble: error: file '" + mesh + "', " + expected), std::string::npos)
+        << message;
+    EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+    EXPECT_FALSE(std::filesystem::exists(fe));
+  }
+
+  std::filesystem::path dir_;
+  rm::RailMesh mesh_;
+};
+
+}  // namespace
+
+TEST_F(AssembleRefusesBadGeometry, InvertedHexahedron) {
+  // Element 5 (layer 1) with its end faces swapped: the same nodes, ζ running along −x, det J < 0.
+  const Eigen::Matrix<int, 1, 20> n = mesh_.elements.row(5);
+  const int swap[20] = {4, 5, 6, 7, 0, 1, 2, 3, 16, 17, 10, 18, 12, 19, 14, 15, 8, 9, 11, 13};
+  for (int a = 0; a < 20; ++a) mesh_.elements(5, a) = n[swap[a]];
+  expect_refused("dataset 'elements/nodes': element 5 (layer 1, section quad 1) is inverted: det J = -");
+}
+
+TEST_F(AssembleRefusesBadGeometry, FoldedHexahedron) {
+  // A mid-edge node of element 0 pushed past the far corner of its edge: the element folds near it.
+  const int corner = mesh_.elements(0, 1), mid = mesh_.elements(0, 8);
+  mesh_.nodes.row(mid) = mesh_.nodes.row(corner) + 0.6 * (mesh_.nodes.row(corner) - mesh_.nodes.row(mid));
+  expect_refused("dataset 'elements/nodes': element 0 (layer 0, section quad 0) is inverted: det J = -");
+}
+
+TEST_F(AssembleRefusesBadGeometry, ElementListingANodeTwice) {
+  mesh_.elements(2, 19) = mesh_.elements(2, 0);
+  expect_refused("dataset 'elements/nodes': element 2 (layer 0, section quad 2) lists node " +
+                 std::to_string(mesh_.elements(2, 0)) + " twice");
+}
+
+TEST_F(AssembleRefusesBadGeometry, CoincidentNodes) {
+  // An extra node on top of node 7.
+  const Eigen::Index n = mesh_.nodes.rows();
+  mesh_.nodes.conservativeResize(n + 1, 3);
+  mesh_.nodes.row(n) = mesh_.nodes.row(7);
+  expect_refused("dataset 'nodes/xyz': node " + std::to_string(n) + " coincides with node 7 at (");
+}
+
+TEST_F(AssembleRefusesBadGeometry, CoincidentNodesAcrossTheSeam) {
+  // An extra node at x = +L/2 is the first-section node at −L/2 of a cyclic mesh.
+  const Eigen::Index n = mesh_.nodes.rows();
+  const int seam = mesh_.first_section[0];
+  mesh_.nodes.conservativeResize(n + 1, 3);
+  mesh_.nodes.row(n) = mesh_.nodes.row(seam) + Eigen::RowVector3d(mesh_.length, 0.0, 0.0);
+  expect_refused("dataset 'nodes/xyz': node " + std::to_string(n) + " coincides with node " +
+                 std::to_string(seam) + " at (");
+}
+
+TEST_F(AssembleRefusesBadGeometry, ZeroLengthLayer) {
+  // Stations 1 and 2 made one, with every node of layer 1 moved onto it: layer 1 has no length.
+  const double from = mesh_.stations[1], to = mesh_.stations[2];
+  for (Eigen::Index i = 0; i < mesh_.nodes.rows(); ++i)
+    if (mesh_.nodes(i, 0) > from + 1e-12 && mesh_.nodes(i, 0) <= to + 1e-12) mesh_.nodes(i, 0) = from;
+  mesh_.stations[2] = from;
+  expect_refused("dataset 'stations/x': layer 1 from x = ");
+}
