@@ -55,6 +55,12 @@ void write_report(io::ArtifactWriter& w, const RailMesh& m, const RailMeshReport
   w.set_attribute("", "section_I_zz", r.section.I_zz);
   w.set_attribute("", "section_I_yz", r.section.I_yz);
   w.set_attribute("", "section_torsion_constant", r.section.torsion_constant);
+  // Version 2: the flexure solution's shear coefficients and shear centre, at the Poisson ratio used.
+  w.set_attribute("", "section_poisson", r.section.poisson);
+  w.set_attribute("", "section_kappa_y", r.section.kappa_y);
+  w.set_attribute("", "section_kappa_z", r.section.kappa_z);
+  w.set_attribute("", "section_shear_centre_y", r.section.shear_centre.x());
+  w.set_attribute("", "section_shear_centre_z", r.section.shear_centre.y());
 }
 
 // ---------------------------------------------------------------- reading
@@ -125,7 +131,8 @@ void write_rail_mesh(const RailMesh& m, const RailMeshReport& report, io::Artifa
 }
 
 RailMesh read_rail_mesh(const std::filesystem::path& path) {
-  const io::ArtifactReader file(path, kRailMeshSchema, kRailMeshSchemaVersion, kRailMeshSchemaVersion);
+  const io::ArtifactReader file(path, kRailMeshSchema, kRailMeshOldestReadableVersion,
+                                kRailMeshSchemaVersion);
   const Reader r{file};
   RailMesh m;
   m.nodes = file.read_matrix("nodes/xyz", -1, 3);

@@ -15,7 +15,10 @@ class ArtifactWriter;
 namespace railmodal::mesher {
 
 inline constexpr const char* kRailMeshSchema = "railmodal.rail_mesh";
-inline constexpr int kRailMeshSchemaVersion = 1;
+// Version 2 adds the root attributes section_poisson, section_kappa_y, section_kappa_z,
+// section_shear_centre_y, section_shear_centre_z; version 1 (without them) is still read.
+inline constexpr int kRailMeshSchemaVersion = 2;
+inline constexpr int kRailMeshOldestReadableVersion = 1;
 
 // Everything the stage reports about the mesh: written as root attributes and printed.
 struct RailMeshReport {

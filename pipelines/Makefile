@@ -19,7 +19,10 @@ PIPE      := $(ROOT)/pipelines
 all: beam1d
 
 # $(call args_file,path,arguments): path of a file holding `arguments`, rewritten only when they change.
-args_file = $(shell mkdir -p $(dir $1) && (printf '%s\n' '$2' | cmp -s - $1 || printf '%s\n' '$2' > $1))$1
+# An existing file is brought up to date while the makefile is read; a missing one is written by its own
+# rule (run under -n and -q too, `+`) only when a goal needs it, so that `make rail` creates no study/args/
+# and `make beam1d` no rail directory.
+args_file = $(eval $1: ; +@mkdir -p $$(@D) && printf '%s\n' '$2' > $$@)$(shell [ ! -f $1 ] || printf '%s\n' '$2' | cmp -s - $1 || printf '%s\n' '$2' > $1)$1
 
 # ---------------------------------------------------------------------------------------------------------
 # beam1d

@@ -16,6 +16,7 @@
 // node, foot-bottom faces, the section x = 0, output nodes) and the mesh report, and a gmsh .msh file of
 // the same mesh beside it (docs/mesher.md).
 #include <array>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,13 @@ std::string msh_beside(const std::string& artifact) {
       artifact.compare(artifact.size() - suffix.size(), suffix.size(), suffix) == 0)
     return artifact.substr(0, artifact.size() - suffix.size()) + ".msh";
   return artifact + ".msh";
+}
+
+// A section property for the log: 7 significant digits, enough to tell meshes and profiles apart.
+std::string digits7(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.7g", value);
+  return text;
 }
 
 }  // namespace
@@ -88,9 +96,14 @@ int main(int argc, char** argv) {
     info("section: ", section.quad_count(), " quadrilaterals, ", section.node_count(),
          " nodes, min Jacobian ratio ", section.min_scaled_jacobian, ", ", section.straightened_edges,
          " outline edges straightened");
-    info("section: A = ", props.area * 1e4, " cm², centroid z = ", props.centroid.y() * 1e3,
-         " mm, I_yy = ", props.I_yy * 1e8, " cm⁴, I_zz = ", props.I_zz * 1e8,
-         " cm⁴, J = ", props.torsion_constant * 1e8, " cm⁴");
+    const auto g = digits7;
+    info("section: A = ", g(props.area), " m², centroid (y_c, z_c) = (", g(props.centroid.x()), ", ",
+         g(props.centroid.y()), ") m");
+    info("section: I_yy = ", g(props.I_yy), " m⁴, I_zz = ", g(props.I_zz), " m⁴, I_yz = ", g(props.I_yz),
+         " m⁴, J = ", g(props.torsion_constant), " m⁴");
+    info("section (nu = ", props.poisson, "): shear coefficients kappa_y = ", g(props.kappa_y),
+         " (vertical), kappa_z = ", g(props.kappa_z), " (lateral), shear centre (y_s, z_s) = (",
+         g(props.shear_centre.x()), ", ", g(props.shear_centre.y()), ") m");
 
     // 5. Graded stations along x and the extrusion into 20-node hexahedra; output nodes.
     rm::RailMesh mesh = rm::extrude(section, rm::graded_stations(grading), !free_segment);

@@ -54,13 +54,20 @@ TEST_F(MeshRailTool, WritesArtifactAndMsh) {
   ASSERT_EQ(r.status, 0) << r.errors;
   EXPECT_TRUE(r.errors.empty()) << r.errors;  // --quiet
   EXPECT_TRUE(fs::exists(dir_ / "short.msh"));
-  const railmodal::io::ArtifactReader a(out, "railmodal.rail_mesh", 1, 1);
+  const railmodal::io::ArtifactReader a(out, "railmodal.rail_mesh", 2, 2);
   EXPECT_EQ(a.header().parameters.at("section-size"), 0.03);
   ASSERT_EQ(a.header().inputs.size(), 1u);
   EXPECT_GT(*a.numeric_attribute("", "min_scaled_jacobian"), 0.0);
   const railmodal::mesher::RailMesh m = railmodal::mesher::read_rail_mesh(out);
   EXPECT_EQ(*a.numeric_attribute("", "element_count"), m.element_count());
   EXPECT_EQ(*a.numeric_attribute("", "dof_count"), m.dof_count());
+  // Version 2: the shear coefficients and shear centre of the section (UIC60 at 30 mm, ν = 0.3, within the
+  // spread of docs/mesher.md's table), the shear centre on the mirror axis below the centroid.
+  EXPECT_EQ(*a.numeric_attribute("", "section_poisson"), 0.3);
+  EXPECT_NEAR(*a.numeric_attribute("", "section_kappa_y"), 0.393, 0.005);
+  EXPECT_NEAR(*a.numeric_attribute("", "section_kappa_z"), 0.542, 0.005);
+  EXPECT_NEAR(*a.numeric_attribute("", "section_shear_centre_y"), 0.0, 1e-9);
+  EXPECT_NEAR(*a.numeric_attribute("", "section_shear_centre_z"), 0.0479, 0.001);
   ASSERT_EQ(m.output_nodes.size(), 1);
   EXPECT_DOUBLE_EQ(m.nodes(m.output_nodes[0], 0), 0.6);  // the station nearest to x = 0.61 (0.05 + 0.55)
   EXPECT_EQ(m.nodes(m.output_nodes[0], 2), m.nodes(m.contact_node, 2));

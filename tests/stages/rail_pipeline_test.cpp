@@ -93,6 +93,21 @@ TEST_F(RailPipelineTest, ReRunsOnlyTheStagesAChangedVariableAffects) {
     EXPECT_EQ(from_modes.find(unaffected), std::string::npos) << unaffected << " re-run:\n" << from_modes;
 }
 
+// The args files are written for the stages a goal needs, no others: `make rail` leaves no study/args/
+// behind and `make beam1d` no rail directory (both used to appear as soon as the makefile was read).
+TEST_F(RailPipelineTest, WritesArgsFilesOnlyForTheGoalsStages) {
+  namespace fs = std::filesystem;
+  make("-n", "beam1d");
+  EXPECT_TRUE(fs::exists(file("runs/beam1d/args/mesh")));
+  EXPECT_FALSE(fs::exists(file("runs/rail-quick-uic60"))) << "make -n beam1d created the rail's directory";
+  make("-q", "rail-mesh");
+  EXPECT_TRUE(fs::exists(file("runs/rail-quick-uic60/args/mesh")));
+  EXPECT_FALSE(fs::exists(file("runs/rail-quick-uic60/args/fe")));
+  make("-n");
+  EXPECT_TRUE(fs::exists(file("runs/rail-quick-uic60/args/fe")));
+  EXPECT_FALSE(fs::exists(file("runs/rail-quick-uic60/study"))) << "make -n rail created study/";
+}
+
 // make rail-study: roughness and contact force once, then one independent run per mode count and scheme
 // (so make -j spreads them), the reference check at the largest m (numerically largest, not the last
 // in lexical order), and the table from all of them.
