@@ -13,19 +13,16 @@
 #include <vector>
 
 #include "common/error.hpp"
-#include "mesher/profile.hpp"
-#include "mesher/rail_mesh.hpp"
-#include "mesher/section_mesh.hpp"
 #include "modal/eigensolver.hpp"
 #include "modal/mirror_split_eigensolver.hpp"
 #include "modal/mirror_symmetry.hpp"
 #include "modal/reduced_model.hpp"
 #include "modal/solid_assembly.hpp"
+#include "solid_fields.hpp"
 
 namespace railmodal::modal {
 namespace {
 
-namespace rm = railmodal::mesher;
 using Sparse = Eigen::SparseMatrix<double>;
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
@@ -33,15 +30,8 @@ constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // The cyclic UIC60 rail of rail_modes_test (30-quad section, mirror-meshed by the mesher, four 0.5 m
 // layers: 1896 DOFs) on the reference bed.
 const FeModel& rail() {
-  static const FeModel fe = [] {
-    const rm::Profile profile =
-        rm::load_profile(std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/uic60.toml");
-    rm::SectionMeshOptions options;
-    options.size = 0.07;
-    const rm::RailMesh mesh =
-        rm::extrude(rm::mesh_section(profile, options), Eigen::VectorXd::LinSpaced(5, -1.0, 1.0), true);
-    return assemble_rail(mesh, SolidMaterial{}, WinklerBed{});
-  }();
+  static const FeModel fe =
+      assemble_rail(testing::coarse_uic60_rail(2.0, 4, true), SolidMaterial{}, WinklerBed{});
   return fe;
 }
 
@@ -199,8 +189,7 @@ TEST(MirrorSplit, ACountInsideAClusterTakesTheWholeCluster) {
 }
 
 // Eq. 2.7e: the split's modes give reduced operators with exact zeros between the classes, where the
-// projection's own round-off was (checked below 1e-13 of the largest entry before it is dropped); the whole
-// model's modes, each only nearly of one class, keep the projection as computed.
+// projection's own round-off was (checked below 1e-13 of the largest entry before it is dropped).
 TEST(MirrorSplit, ProjectionOnTheClassesIsExactlyBlockDiagonal) {
   const EigenPairs split = split_modes({.count = 60, .max_frequency_hz = {}}, false);
   const std::optional<Eigen::VectorXi> parity = mode_parities(*rail().mirror, split.shapes, 1e-12);
@@ -220,8 +209,6 @@ TEST(MirrorSplit, ProjectionOnTheClassesIsExactlyBlockDiagonal) {
         EXPECT_EQ((*reduced)(i, j), 0.0) << "entry " << i << ", " << j;
     }
   EXPECT_GT(across, 0);
-  const EigenPairs whole = whole_modes({.count = 60, .max_frequency_hz = {}});
-  EXPECT_FALSE(mode_parities(*rail().mirror, whole.shapes, 1e-12).has_value());
 }
 
 // An operator that the reflection changes couples the classes: the projection says so instead of

@@ -48,15 +48,7 @@ FeModel cube(double x0 = 0.0) {
 // The free UIC60 rail segment of rail_modes_test's section (30 quads, mirror-meshed), 1 m in two 0.5 m
 // layers, no bed: 1176 DOFs.
 const FeModel& free_rail() {
-  static const FeModel fe = [] {
-    const rm::Profile profile =
-        rm::load_profile(std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/uic60.toml");
-    rm::SectionMeshOptions options;
-    options.size = 0.07;
-    const rm::RailMesh mesh =
-        rm::extrude(rm::mesh_section(profile, options), Eigen::VectorXd::LinSpaced(3, -0.5, 0.5), false);
-    return assemble_rail(mesh, SolidMaterial{}, kNoBed);
-  }();
+  static const FeModel fe = assemble_rail(testing::coarse_uic60_rail(1.0, 2, false), SolidMaterial{}, kNoBed);
   return fe;
 }
 

@@ -4,9 +4,12 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <string>
 #include <vector>
 
+#include "mesher/profile.hpp"
 #include "mesher/rail_mesh.hpp"
+#include "mesher/section_mesh.hpp"
 
 namespace railmodal::testing {
 
@@ -49,6 +52,17 @@ inline mesher::SectionMesh rectangle_section(double w, double h, int ny, int nz)
 inline mesher::RailMesh rectangle_bar(double w, double h, int ny, int nz, double length, int layers,
                                       bool cyclic) {
   return mesher::extrude(rectangle_section(w, h, ny, nz),
+                         Eigen::VectorXd::LinSpaced(layers + 1, -0.5 * length, 0.5 * length), cyclic);
+}
+
+// The shipped UIC60 profile meshed coarsely (30 quadrilaterals, mirror-meshed by the mesher) and extruded
+// into `layers` equal layers over [−L/2, L/2]: the small rail of the modal tests.
+inline mesher::RailMesh coarse_uic60_rail(double length, int layers, bool cyclic) {
+  const mesher::Profile profile =
+      mesher::load_profile(std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/uic60.toml");
+  mesher::SectionMeshOptions options;
+  options.size = 0.07;
+  return mesher::extrude(mesher::mesh_section(profile, options),
                          Eigen::VectorXd::LinSpaced(layers + 1, -0.5 * length, 0.5 * length), cyclic);
 }
 

@@ -179,7 +179,8 @@ TEST_F(InputGates, EigsNamesANaNOnTheStiffnessDiagonal) {
   // K(3, 3) among the stored entries of column 3.
   hsize_t diagonal = 0;
   {
-    const io::ArtifactReader reader(fe, "railmodal.fe", 1, 2);  // closed before the file is written
+    // Any version (K's CSC layout is the same in all); closed before the file is written.
+    const io::ArtifactReader reader(fe, "railmodal.fe", 1, std::numeric_limits<int>::max());
     const Eigen::VectorXi rows = reader.read_index_vector("matrices/K/indices");
     const Eigen::VectorXi starts = reader.read_index_vector("matrices/K/indptr");
     for (int k = starts(3); k < starts(4); ++k)
