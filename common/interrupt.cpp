@@ -1,5 +1,6 @@
 #include "common/interrupt.hpp"
 
+#include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -46,7 +47,7 @@ extern "C" void on_signal(int signal_number) {
   sigset_t unblock;
   sigemptyset(&unblock);
   sigaddset(&unblock, signal_number);
-  ::sigprocmask(SIG_UNBLOCK, &unblock, nullptr);
+  ::pthread_sigmask(SIG_UNBLOCK, &unblock, nullptr);  // sigprocmask is unspecified with threads
   ::raise(signal_number);
 }
 

@@ -38,7 +38,7 @@ struct Key {
 // Throws InputError "<file>: unknown key '<key>' <where> (did you mean '<close key>'?)" for the first key
 // of `table` (in file order) that `allowed` does not list, recursing into nested tables and arrays of
 // tables. <where> is "at the top level", "in [load]", "in [a.b]" or "in segment 3". Without a close key at
-// that level, a key that exists elsewhere in the tree is pointed there ("'end' is a key of [time]").
+// that level, a key that exists elsewhere in the tree is pointed there ("'end' belongs in [time]").
 void reject_unknown_keys(const toml::table& table, const std::vector<Key>& allowed, const std::string& file);
 
 // Optimal-string-alignment Damerau–Levenshtein distance: insertions, deletions, substitutions and

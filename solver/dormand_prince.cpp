@@ -57,11 +57,7 @@ class FirstOrderForm {
     load_(t, f_);
     dy.head(n) = y.tail(n);
     auto acceleration = dy.tail(n);
-    acceleration.noalias() = system_.load() * f_;
-    system_.damping_times(y.tail(n), work_);
-    acceleration -= work_;
-    system_.stiffness_times(y.head(n), work_);
-    acceleration -= work_;
+    system_.unbalanced_force(f_, y.tail(n), y.head(n), acceleration, work_);
     system_.mass_solve_in_place(acceleration);
   }
 

@@ -12,15 +12,6 @@ struct NewmarkState {
   VectorXd q, v, a, work;
 };
 
-// Right-hand side B f - C v - K q into `out`.
-void unbalanced_force(const SecondOrderSystem& system, const VectorXd& f, NewmarkState& s, VectorXd& out) {
-  out.noalias() = system.load() * f;
-  system.damping_times(s.v, s.work);
-  out -= s.work;
-  system.stiffness_times(s.q, s.work);
-  out -= s.work;
-}
-
 }  // namespace
 
 IntegrationResult integrate_newmark(const SecondOrderSystem& system, const LoadFunction& load,
@@ -42,7 +33,7 @@ IntegrationResult integrate_newmark(const SecondOrderSystem& system, const LoadF
   OutputRecorder recorder(system, out.samples);
   VectorXd f(system.load_count());
   load_at(0.0, f);
-  unbalanced_force(system, f, s, s.a);
+  system.unbalanced_force(f, s.v, s.q, s.a, s.work);
   system.mass_solve_in_place(s.a);
   const auto write = [&](auto& column) { column.noalias() = system.output_rows() * s.q; };
   recorder.record(0.0, f, write);

@@ -33,11 +33,7 @@ class FactorisedResponse final : public EffectiveResponse {
   FactorisedResponse(const SecondOrderSystem& system, std::unique_ptr<FactorisedMatrix> effective)
       : system_(system), effective_(std::move(effective)), work_(system.size()) {}
   void solve(ConstVectorRef f, ConstVectorRef v, ConstVectorRef q, VectorRef a) const override {
-    a.noalias() = system_.load() * f;
-    system_.damping_times(v, work_);
-    a -= work_;
-    system_.stiffness_times(q, work_);
-    a -= work_;
+    system_.unbalanced_force(f, v, q, a, work_);
     effective_->solve_in_place(a);
   }
 
@@ -83,7 +79,7 @@ UncoupledBlocks coupled_sets(Index n, const std::vector<const MatrixXd*>& matric
 
 // Newmark's update on uncoupled dense blocks (4.16a): S_b^-1 B_b and H_b = S_b^-1 [C_b K_b] precomputed,
 // so a step is one product with [v_b; q_b] per block (2 m_b^2 multiply-adds) instead of the products with
-// C and K and the two triangular solves (4 m^2 over the whole system).
+// C and K and the two triangular solves (3 m^2 over the whole system).
 class BlockResponse final : public EffectiveResponse {
  public:
   BlockResponse(const std::vector<DenseSecondOrderSystem::Block>& blocks, const MatrixXd& load, double a_m,
@@ -174,6 +170,15 @@ MatrixXd SecondOrderSystem::state_matrix(const std::vector<Index>& coordinates) 
 
 MatrixXd SecondOrderSystem::state_matrix() const {
   return state_matrix(all_coordinates(size_));
+}
+
+void SecondOrderSystem::unbalanced_force(ConstVectorRef f, ConstVectorRef v, ConstVectorRef q, VectorRef out,
+                                         VectorRef work) const {
+  out.noalias() = load_ * f;
+  damping_times(v, work);
+  out -= work;
+  stiffness_times(q, work);
+  out -= work;
 }
 
 MatrixXd SecondOrderSystem::mass_inverse_load() const {

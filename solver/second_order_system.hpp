@@ -69,6 +69,10 @@ class SecondOrderSystem {
   MatrixXd state_matrix() const;
   // M^-1 B (n x nl): the load as it enters the accelerations.
   MatrixXd mass_inverse_load() const;
+  // out = B f - C v - K q, the force that accelerates the system (4.1); `work` a scratch vector of n. No
+  // allocation: the integrators call it inside their loops.
+  void unbalanced_force(ConstVectorRef f, ConstVectorRef v, ConstVectorRef q, VectorRef out,
+                        VectorRef work) const;
 
   Index size() const { return size_; }
   const MatrixXd& load() const { return load_; }                            // B: n x nl

@@ -38,8 +38,9 @@ std::string number(double x) {
   return text;
 }
 
-// JSON has no infinity: an exactly defective eigenvalue reports "inf".
+// JSON has no infinity nor NaN: an exactly defective eigenvalue reports "inf", a failed measure "nan".
 nlohmann::json json_number(double x) {
+  if (std::isnan(x)) return "nan";
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json("inf");
 }
 
@@ -336,8 +337,12 @@ void check_block_size(Index block_size, const SpectralOptions& options) {
                          "Dormand-Prince");
 }
 
+// The larger of a and b, where b is a diagnostics number: "inf" and "nan" (json_number, or a NaN that
+// nlohmann wrote as null) win.
 double largest(double a, const nlohmann::json& b) {
-  return b.is_number() ? std::max(a, b.get<double>()) : std::numeric_limits<double>::infinity();
+  if (!b.is_number()) return b == "inf" ? std::numeric_limits<double>::infinity() : std::nan("");
+  const double x = b.get<double>();
+  return std::isnan(a) || std::isnan(x) ? std::nan("") : std::max(a, x);
 }
 
 // Diagnostics of a direct sum (4.2a): counts add up, conditions and residuals take the worst block (the
@@ -365,9 +370,9 @@ nlohmann::json merged_diagnostics(const std::vector<StateSpaceBasis>& parts, Ind
     decoupled_condition = largest(decoupled_condition, d["max_decoupled_eigenvalue_condition"]);
     for (const auto& cluster : d["clusters"]) clusters.push_back(cluster);
     block_size += d["exact_block"]["size"].get<Index>();
-    residual = std::max(residual, d["exact_block"]["residual"].get<double>());
-    rank_gap = std::max(rank_gap, d["exact_block"]["rank_gap"].get<double>());
-    projector = std::max(projector, d["exact_block"]["projector_norm"].get<double>());
+    residual = largest(residual, d["exact_block"]["residual"]);
+    rank_gap = largest(rank_gap, d["exact_block"]["rank_gap"]);
+    projector = largest(projector, d["exact_block"]["projector_norm"]);
     biorthogonality = largest(biorthogonality, d["biorthogonality_residual"]);
     scaled_eigen = largest(scaled_eigen, d["eigen_residual"].get<double>() * part_radius);
     norm_v = largest(norm_v, d["estimated_norm_V"]);
@@ -377,10 +382,12 @@ nlohmann::json merged_diagnostics(const std::vector<StateSpaceBasis>& parts, Ind
   merged["eigenvalues"] = counts;
   merged["spectral_radius"] = radius;
   merged["max_eigenvalue_condition"] = json_number(condition);
-  merged["max_decoupled_eigenvalue_condition"] = decoupled_condition;
+  merged["max_decoupled_eigenvalue_condition"] = json_number(decoupled_condition);
   merged["clusters"] = clusters;
-  merged["exact_block"] = {
-      {"size", block_size}, {"residual", residual}, {"rank_gap", rank_gap}, {"projector_norm", projector}};
+  merged["exact_block"] = {{"size", block_size},
+                           {"residual", json_number(residual)},
+                           {"rank_gap", json_number(rank_gap)},
+                           {"projector_norm", json_number(projector)}};
   merged["biorthogonality_residual"] = biorthogonality;
   merged["eigen_residual"] = radius > 0 ? scaled_eigen / radius : scaled_eigen;
   merged["estimated_norm_V"] = norm_v;

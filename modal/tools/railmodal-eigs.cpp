@@ -104,9 +104,6 @@ int main(int argc, char** argv) {
     railmodal::modal::ModeSelection selection;
     if (modes_option->count()) selection.count = modes;
     if (frequency_option->count()) selection.max_frequency_hz = max_frequency;
-    if (!(modal_damping >= 0.0)) throw railmodal::InputError("--modal-damping must be non-negative");
-    if (slicing.modes_per_slice < 1) throw railmodal::InputError("--slice-modes must be positive");
-    if (slicing.block_size < 1) throw railmodal::InputError("--block-size must be positive");
     slicing.lanczos = lanczos_name == "arpack" ? Lanczos::arpack : Lanczos::block;
     railmodal::io::check_destination(out_path, tool.overwrite());
     railmodal::io::require_schema(fe_path, railmodal::modal::kFeSchema, "--fe");

@@ -52,7 +52,6 @@ int main(int argc, char** argv) {
     railmodal::io::require_schema(modes_path, rmod::kModesSchema, "--modes-file");
     if (!select_option->count() && !count_option->count())
       throw railmodal::InputError("give the modes to export: --select LIST or --modes N");
-    if (count_option->count() && count < 1) throw railmodal::InputError("--modes must be positive");
 
     // 3. The mode numbers, checked against what the file holds.
     const std::string list = count_option->count() ? "1-" + std::to_string(count) : select;

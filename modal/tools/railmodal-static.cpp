@@ -88,6 +88,14 @@ int main(int argc, char** argv) {
       if (!allow_supercritical)
         throw railmodal::InputError(above + "; give --allow-supercritical to compute the correction anyway");
       railmodal::log::warn(above, "; computing the correction as asked (--allow-supercritical)");
+    } else if (!critical.below) {
+      // Rigid-body modes were refused above, so a singular K + Kw − V²A means V is itself critical.
+      const std::string at =
+          railmodal::log::cat("--speed ", speed, " m/s is a critical speed of the undamped model ", fe_path,
+                              " (K + Kw - V^2 A is singular)");
+      if (!allow_supercritical)
+        throw railmodal::InputError(at + "; give --allow-supercritical to compute the correction anyway");
+      railmodal::log::warn(at, "; computing the correction as asked (--allow-supercritical)");
     }
 
     // 3. R = K_eq⁻¹B − Φ K̃⁻¹ ΦᵀB at the loaded and output DOFs (eq. 5.1).

@@ -27,10 +27,6 @@ using namespace railmodal;
 
 namespace {
 
-void require_positive(const std::string& option, double value) {
-  if (!(value > 0)) throw InputError(log::cat(option, " ", value, ": must be positive"));
-}
-
 // The profile's samples L/Δx and harmonics (about L times the top band's upper edge) in memory, before
 // anything is synthesised: per sample the profile, the unfiltered copy and the complex FFT buffers of
 // synthesis and re-analysis (~80 B), per harmonic its number, amplitude, phase and wavenumber (~40 B).
@@ -85,14 +81,6 @@ int main(int argc, char** argv) {
 
   return tool.run(argc, argv, [&] {
     io::check_destination(output_file, tool.overwrite());
-    // Values CLI11 accepts but the physics does not: lengths, spacings and speeds must be positive.
-    require_positive("--length", length);
-    for (const auto& [option, value] : {std::pair{dx_option, dx},
-                                        {speed_option, speed},
-                                        {step_option, time_step},
-                                        {filter_option, patch_length}})
-      if (option->count()) require_positive(option->get_name(), value);
-    if (seed < 0) throw InputError(log::cat("--seed ", seed, ": must not be negative"));
 
     // 2. The target spectrum: ISO 3095's limit or the user's table, raised by the offset.
     const bool from_file = spectrum_name != "iso3095";
