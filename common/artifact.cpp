@@ -143,11 +143,14 @@ void remove_stale_temporaries(const std::filesystem::path& destination) {
   const std::string name = destination.filename().string();
   std::error_code error;
   std::vector<std::pair<std::filesystem::path, pid_t>> stale;
-  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
-    const pid_t owner = temporary_owner(entry.path().filename().string(), name);
+  // Incremented with an error code: a directory that cannot be listed (or changes under us) is no error
+  // of the tool's, the check_destination that follows reports what matters.
+  for (std::filesystem::directory_iterator entry(directory, error), end; !error && entry != end;
+       entry.increment(error)) {
+    const pid_t owner = temporary_owner(entry->path().filename().string(), name);
     // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: alive, another user's).
     if (owner > 0 && owner != getpid() && ::kill(owner, 0) != 0 && errno == ESRCH)
-      stale.emplace_back(entry.path(), owner);
+      stale.emplace_back(entry->path(), owner);
   }
   for (const auto& [path, owner] : stale) {
     std::error_code removal;

@@ -79,6 +79,12 @@ CLI::Validator in_range(double low, double high) {
                     [low, high](double v) { return std::isfinite(v) && v >= low && v <= high; });
 }
 
+CLI::Validator in_open_range(double low, double high) {
+  const std::string range = "(" + text_of(low) + ", " + text_of(high) + ")";
+  return real_check("a finite number in " + range, "IN " + range,
+                    [low, high](double v) { return std::isfinite(v) && v > low && v < high; });
+}
+
 CLI::Validator nonzero_or_infinite() {
   return real_check("a number other than 0 (inf allowed), not nan", "NONZERO",
                     [](double v) { return !std::isnan(v) && v != 0; });

@@ -18,6 +18,8 @@ CLI::Validator positive();
 CLI::Validator non_negative();
 // A finite real number in [low, high].
 CLI::Validator in_range(double low, double high);
+// A finite real number in (low, high), the end points excluded (Poisson's ratio in (-1, 0.5)).
+CLI::Validator in_open_range(double low, double high);
 // A real number that is not NaN and not zero; ±inf allowed (a radius: inf is a straight profile).
 CLI::Validator nonzero_or_infinite();
 // An integer >= 1 (decimal digits, within the range of a 64-bit integer).

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
       ->required();
   rmod::add_beam_property_options(app, beam);
   app.add_option("--poisson", material.poisson, "3D: Poisson's ratio nu, in (-1, 0.5)")
-      ->check(railmodal::checks::in_range(-1.0, 0.5));
+      ->check(railmodal::checks::in_open_range(-1.0, 0.5));
   app.add_option("--density", material.density, "3D: density rho (kg/m^3)")
       ->check(railmodal::checks::positive());
   app.add_option("--bed-longitudinal-fraction", bed.longitudinal_fraction,

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   app.add_option("--youngs-modulus", youngs_modulus, "Young's modulus of wheel and rail (Pa)")
       ->check(checks::positive());
   app.add_option("--poisson", poisson, "Poisson's ratio of wheel and rail, in (-1, 0.5)")
-      ->check(checks::in_range(-1.0, 0.5));
+      ->check(checks::in_open_range(-1.0, 0.5));
   app.add_option("-o,--out", output_file, "contact-force artifact to write (railmodal.contact_force)")
       ->required();
 

@@ -91,11 +91,15 @@ int main(int argc, char** argv) {
     // a block of them), checked before anything is built or allocated for them.
     const auto require_feasible_run = [&](Eigen::Index outputs) {
       const solver::TimeGrid& grid = scenario.grid;
-      const double step = scheme == "dormand-prince" ? grid.output_interval : grid.step;  // adaptive: samples
-      solver::require_feasible(solver::run_size(grid.t_end, step, grid.output_interval,
-                                                8.0 * (1.0 + 3.0 * static_cast<double>(outputs))),
-                               scenario_file + ": time.end / time.step",
-                               "raise time.step or time.output_interval, or shorten time.end");
+      // An adaptive scheme's steps are its own: only its samples, one per output interval, are counted.
+      const bool adaptive = scheme == "dormand-prince";
+      const double step = adaptive ? grid.output_interval : grid.step;
+      solver::require_feasible(
+          solver::run_size(grid.t_end, step, grid.output_interval,
+                           8.0 * (1.0 + 3.0 * static_cast<double>(outputs))),
+          scenario_file + (adaptive ? ": time.end / time.output_interval" : ": time.end / time.step"),
+          adaptive ? "raise time.output_interval, or shorten time.end"
+                   : "raise time.step or time.output_interval, or shorten time.end");
     };
     const auto direction_for = [&](Eigen::Index loaded_dofs) {
       const Eigen::VectorXd direction = solver::load_direction(scenario);

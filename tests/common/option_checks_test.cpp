@@ -26,7 +26,8 @@ std::string parse_error(const CLI::Validator& check, const std::string& value) {
 }
 
 TEST(OptionChecks, NonFiniteNumbersFailEveryRealCheck) {
-  for (const CLI::Validator& check : {finite(), positive(), non_negative(), in_range(-1.0, 1.0)}) {
+  for (const CLI::Validator& check :
+       {finite(), positive(), non_negative(), in_range(-1.0, 1.0), in_open_range(-1.0, 1.0)}) {
     for (const std::string bad : {"nan", "inf", "-inf", "NaN", "1e400", "abc", ""}) {
       const std::string error = parse_error<double>(check, bad);
       EXPECT_NE(error.find("--x"), std::string::npos) << bad << ": " << error;
@@ -44,6 +45,10 @@ TEST(OptionChecks, EachRangeIsItsOwn) {
   EXPECT_NE(parse_error<double>(non_negative(), "-0.1").find(">= 0"), std::string::npos);
   EXPECT_NE(parse_error<double>(in_range(0, 1), "1.5").find("in [0, 1]"), std::string::npos);
   EXPECT_EQ(parse_error<double>(in_range(0, 1), "1"), "");
+  // Poisson's ratio: the end points of (-1, 0.5) are not materials (the elasticity matrix is singular).
+  EXPECT_NE(parse_error<double>(in_open_range(-1, 0.5), "0.5").find("in (-1, 0.5)"), std::string::npos);
+  EXPECT_NE(parse_error<double>(in_open_range(-1, 0.5), "-1"), "");
+  EXPECT_EQ(parse_error<double>(in_open_range(-1, 0.5), "0.4999"), "");
   EXPECT_EQ(parse_error<double>(nonzero_or_infinite(), "inf"), "");
   EXPECT_EQ(parse_error<double>(nonzero_or_infinite(), "-0.3"), "");
   EXPECT_NE(parse_error<double>(nonzero_or_infinite(), "nan"), "");
