@@ -89,7 +89,7 @@ class SecondOrderSystem {
 // Reduced modal model or any small dense system. An empty `mass` means M = I
 // (M-normalised modes). The matrices are kept as their uncoupled diagonal blocks (4.2a), found from
 // their exact zeros, and every operation works block by block: a rail's two mirror classes halve the
-// cost of each product, solve and eigen-decomposition.
+// cost of each product and solve and quarter that of the eigen-decomposition.
 class DenseSecondOrderSystem final : public SecondOrderSystem {
  public:
   DenseSecondOrderSystem(MatrixXd mass, MatrixXd damping, MatrixXd stiffness, MatrixXd load,
@@ -102,6 +102,7 @@ class DenseSecondOrderSystem final : public SecondOrderSystem {
   using SecondOrderSystem::state_matrix;
   MatrixXd state_matrix(const std::vector<Index>& coordinates) const override;
 
+  // One uncoupled diagonal block: its coordinates and its matrices (Newmark's update is built from them).
   struct Block {
     std::vector<Index> coordinates;
     MatrixXd mass, damping, stiffness;  // mass empty for M = I
