@@ -147,7 +147,9 @@ class RobustnessTest : public ScratchDirTest {
     return tool("railmodal-solve") + " --scenario " + path(scenario_name) + " " + model + " -o " + path(out);
   }
   // The error line: exactly one line, with the tool's error prefix.
-  static void expect_one_error_line(const ToolRun& result, const std::string& tool_name) {
+  // A refused run: its exit status, and one error line of its own.
+  static void expect_refused(const ToolRun& result, const std::string& tool_name, int status = 2) {
+    EXPECT_EQ(result.status, status) << result.errors;
     EXPECT_EQ(std::count(result.errors.begin(), result.errors.end(), '\n'), 1) << result.errors;
     EXPECT_TRUE(contains(result.errors, "railmodal-" + tool_name + ": error: ")) << result.errors;
   }
@@ -173,8 +175,7 @@ TEST_F(RobustnessTest, SolveRefusesAStaticCorrectionOfOtherModes) {
   const ToolRun result = run(solve(
       "s.toml", "--modes-file " + path("other.modes.h5") + " --modes 10 --static " + path("b.static.h5"),
       "r.h5"));
-  EXPECT_EQ(result.status, 2) << result.errors;
-  expect_one_error_line(result, "solve");
+  expect_refused(result, "solve");
   // "b.static.h5 was computed from modes with SHA-256 ab12… (…/b.modes.h5), not from …/other.modes.h5
   // (cd34…)"
   EXPECT_TRUE(contains(result.errors, path("b.static.h5") + " was computed from modes with SHA-256 "))
@@ -197,8 +198,7 @@ TEST_F(RobustnessTest, ContactForceRefusesAStaticCorrectionOfAnotherModel) {
       run(tool("railmodal-contact-force") + " --modes-file " + path("stiff.modes.h5") +
           " --modes 10 --static " + path("b.static.h5") + " --roughness " + path("r.roughness.h5") +
           " --speed 50 --time-step 1e-5 --duration 0.001 -o " + path("c.h5"));
-  EXPECT_EQ(result.status, 2) << result.errors;
-  expect_one_error_line(result, "contact-force");
+  expect_refused(result, "contact-force");
   EXPECT_TRUE(contains(result.errors, "not from " + path("stiff.modes.h5"))) << result.errors;
   // Both FE inputs named: the correction's and the modes'.
   EXPECT_TRUE(contains(result.errors, "another FE model")) << result.errors;
@@ -226,8 +226,7 @@ TEST_F(RobustnessTest, AcceptsTheStaticCorrectionWithACopyOfItsModes) {
 TEST_F(RobustnessTest, StaticRefusesASpeedAboveTheCriticalSpeed) {
   beam("b");
   const ToolRun result = static_correction("b", "1000", "b.static.h5");
-  EXPECT_EQ(result.status, 2) << result.errors;
-  expect_one_error_line(result, "static");
+  expect_refused(result, "static");
   EXPECT_TRUE(contains(result.errors, "--speed 1000 m/s is above the lowest critical speed"))
       << result.errors;
   EXPECT_TRUE(contains(result.errors, "--allow-supercritical")) << result.errors;
@@ -259,8 +258,7 @@ TEST_F(RobustnessTest, SolveRefusesARunOfTooManySteps) {
   scenario("long.toml", "1e7", "1e-9");  // 1e16 steps
   const ToolRun result =
       run(solve("long.toml", "--modes-file " + path("b.modes.h5") + " --modes 10", "r.h5"));
-  EXPECT_EQ(result.status, 2) << result.errors;
-  expect_one_error_line(result, "solve");
+  expect_refused(result, "solve");
   EXPECT_TRUE(
       contains(result.errors, path("long.toml") + ": time.end / time.step: the run would take 1.0e+16 steps"))
       << result.errors;
@@ -272,8 +270,7 @@ TEST_F(RobustnessTest, SolveRefusesAResultLargerThanTheMemory) {
   beam("b");
   scenario("big.toml", "1e5", "1e-5");  // 1e10 steps, allowed, but 1e10 samples of 1 output: 320 GB
   const ToolRun result = run(solve("big.toml", "--fe " + path("b.fe.h5"), "r.h5"));
-  EXPECT_EQ(result.status, 2) << result.errors;
-  expect_one_error_line(result, "solve");
+  expect_refused(result, "solve");
   EXPECT_TRUE(contains(result.errors, "the run would take 1.0e+10 steps and 320 GB of memory"))
       << result.errors;
   EXPECT_FALSE(fs::exists(file("r.h5")));
@@ -288,8 +285,7 @@ TEST_F(RobustnessTest, ContactForceRefusesARunOfTooManySteps) {
   const ToolRun result = run(tool("railmodal-contact-force") + " --modes-file " + path("b.modes.h5") +
                              " --modes 10 --roughness " + path("r.roughness.h5") +
                              " --speed 50 --time-step 1e-9 --duration 1e7 -o " + path("c.h5"));
-  EXPECT_EQ(result.status, 2) << result.errors;
-  expect_one_error_line(result, "contact-force");
+  expect_refused(result, "contact-force");
   EXPECT_TRUE(contains(result.errors, "--duration / --time-step: the run would take 1.0e+16 steps"))
       << result.errors;
   EXPECT_FALSE(fs::exists(file("c.h5")));
@@ -298,8 +294,7 @@ TEST_F(RobustnessTest, ContactForceRefusesARunOfTooManySteps) {
 TEST_F(RobustnessTest, RoughnessRefusesAProfileLargerThanTheMemory) {
   const ToolRun result =
       run(tool("railmodal-roughness") + " --length 1e9 --dx 1e-4 -o " + path("r.roughness.h5"));
-  EXPECT_EQ(result.status, 2) << result.errors;
-  expect_one_error_line(result, "roughness");
+  expect_refused(result, "roughness");
   EXPECT_TRUE(contains(result.errors, "--length / --dx: the profile would have 1.0e+13 samples"))
       << result.errors;
   EXPECT_FALSE(fs::exists(file("r.roughness.h5")));
@@ -309,8 +304,7 @@ TEST_F(RobustnessTest, RoughnessRefusesAProfileLargerThanTheMemory) {
 TEST_F(RobustnessTest, OutOfMemoryIsNamedNotBadAlloc) {
   const ToolRun result = run("ulimit -v 400000; " + tool("railmodal-mesh-beam") +
                              " --length 10 --elements 100000000 -o " + path("m.mesh.h5"));
-  EXPECT_EQ(result.status, 1) << result.errors;
-  expect_one_error_line(result, "mesh-beam");
+  expect_refused(result, "mesh-beam", 1);
   EXPECT_TRUE(contains(result.errors, "error: out of memory while meshing the beam")) << result.errors;
   EXPECT_FALSE(contains(result.errors, "bad_alloc")) << result.errors;
   EXPECT_TRUE(entries().size() == 1u);  // stderr.txt
