@@ -12,6 +12,7 @@ add_library(railmodal_contact
   half_space_influence.cpp
   exact_contact.cpp
   wheel_rail_contact.cpp
+  linearised_contact.cpp
   # shared by the railmodal-contact subcommands (CLI11 options of the contact patch)
   tools/patch_options.cpp
 )
