@@ -17,13 +17,15 @@ constexpr double kLargestAttackAngle = 0.1;
 
 }  // namespace
 
-LinearisedContact linearised_contact(const QuasiStaticContact& contact, const LinearisationSettings& settings) {
+LinearisedContact linearised_contact(const QuasiStaticContact& contact,
+                                     const LinearisationSettings& settings) {
   const double mu = settings.friction_coefficient, psi = settings.attack_angle;
   if (!(mu >= 0.0) || !std::isfinite(mu))
     throw InputError("friction_coefficient: must be finite and >= 0, got " + std::to_string(mu));
   if (!(std::abs(psi) < kLargestAttackAngle))
-    throw InputError("attack_angle: must be finite and below 0.1 rad in magnitude (small-angle kinematics), got " +
-                     std::to_string(psi));
+    throw InputError(
+        "attack_angle: must be finite and below 0.1 rad in magnitude (small-angle kinematics), got " +
+        std::to_string(psi));
   const ContactFrame& frame = contact.frame;
   LinearisedContact law;
   law.normal = frame.normal;
@@ -33,8 +35,9 @@ LinearisedContact linearised_contact(const QuasiStaticContact& contact, const Li
     const double xi2 = contact.creepage.lateral - psi * frame.lateral.y();  // (6.141)
     const double slip = std::hypot(xi1, xi2);
     if (!(slip > kNoSlip))
-      throw InputError("friction_coefficient: μ > 0 needs a steady slip to give the creep force its direction, "
-                       "and this contact has none (centred, attack_angle 0): give an attack_angle");
+      throw InputError(
+          "friction_coefficient: μ > 0 needs a steady slip to give the creep force its direction, "
+          "and this contact has none (centred, attack_angle 0): give an attack_angle");
     law.slip_opposing = -(xi1 * frame.rolling + xi2 * frame.lateral) / slip;
   }
   law.force_direction = law.normal + mu * law.slip_opposing;  // (6.142)

@@ -13,6 +13,8 @@ add_library(railmodal_solver
   wheel_rail_interaction.cpp
   wheelset_track.cpp
   wheelset_track_scenario.cpp
+  rational_spectrum.cpp
+  linearised_wheelset_track.cpp
   newmark.cpp
   dormand_prince.cpp
   discrepancy.cpp

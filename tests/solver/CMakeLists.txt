@@ -24,3 +24,4 @@ railmodal_add_test(wheelset_track_test SOURCES wheelset_track_test.cpp LIBS rail
 # railmodal-wheelset-track through its files.
 railmodal_add_test(wheelset_track_tool_test SOURCES wheelset_track_tool_test.cpp LIBS railmodal_solver railmodal_modal)
 add_dependencies(wheelset_track_tool_test railmodal-wheelset-track railmodal-roughness)
+railmodal_add_test(linearised_model_test SOURCES linearised_model_test.cpp LIBS railmodal_solver railmodal_modal)

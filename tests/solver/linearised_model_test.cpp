@@ -1,0 +1,217 @@
+// The linearised wheelset/track model (docs/formulation.md §6.8) on the small modal bodies of
+// synthetic_bodies.hpp and the S1002/UIC60 quasi-static state, checked against the assembled coupled system
+// (6.144), which uses neither the pole expansions nor the low-rank formulas: its direct frequency-domain
+// solve (receptances), its dense eigen-decomposition (eigenvalues, eigenvectors) and its exact decoupled
+// integration under the same roughness (the analytic response).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "common/error.hpp"
+#include "solver/integrators.hpp"
+#include "solver/linearised_wheelset_track.hpp"
+#include "synthetic_bodies.hpp"
+
+namespace railmodal::solver {
+namespace {
+
+using namespace synthetic;
+using Eigen::MatrixXcd;
+using Eigen::VectorXcd;
+
+struct Linearised {
+  ModalBodyData w, r;
+  std::unique_ptr<WheelsetTrackModel> track;
+  std::unique_ptr<LinearisedModel> model;
+  AssembledLinearSystem assembled;
+
+  Linearised(double friction, double attack_angle, bool damped,
+             std::vector<contact::Side> sides = {contact::Side::left, contact::Side::right})
+      : w(wheelset()), r(rail()) {
+    if (!damped) w.model.zeta.setZero(), r.model.zeta.setZero();
+    track = std::make_unique<WheelsetTrackModel>(w, r, centred_state(), kSpeed);
+    model = std::make_unique<LinearisedModel>(
+        track->bodies(), wheelset_track_contacts(*track, centred_state(), {friction, attack_angle}, sides));
+    assembled = model->assembled();
+  }
+
+  // [[0, I], [−M⁻¹K, −M⁻¹C]] for x = [q; v], or its balanced similar [[0, ρI], [−M⁻¹K/ρ, −M⁻¹C]] for
+  // x̃ = [ρ q; v] (the same eigenvalues; with ‖K‖ ~ ρ² its blocks are all of size ρ, so a dense solver's
+  // backward error ε‖Ã‖ is ε ρ instead of ε ‖K‖).
+  MatrixXd state_matrix(double balance = 1.0) const {
+    const Eigen::Index n = assembled.mass.rows();
+    MatrixXd a = MatrixXd::Zero(2 * n, 2 * n);
+    a.topRightCorner(n, n) = balance * MatrixXd::Identity(n, n);
+    a.bottomLeftCorner(n, n) = -assembled.mass.inverse() * assembled.stiffness / balance;
+    a.bottomRightCorner(n, n) = -assembled.mass.inverse() * assembled.damping;
+    return a;
+  }
+};
+
+double relative(const MatrixXcd& a, const MatrixXcd& b) {
+  return (a - b).norm() / b.norm();
+}
+
+// A direct solve of the assembled system (6.144) at s: y = (Y (s²M + sC + K)⁻¹ B_p + D_p) p.
+MatrixXcd assembled_receptance(const AssembledLinearSystem& a, Complex s) {
+  const MatrixXcd impedance =
+      (s * s) * a.mass.cast<Complex>() + s * a.damping.cast<Complex>() + a.stiffness.cast<Complex>();
+  return a.output_rows.cast<Complex>() * impedance.partialPivLu().solve(a.external_load.cast<Complex>()) +
+         a.external_feedthrough.cast<Complex>();
+}
+
+TEST(LinearisedModel, ReceptancesEqualTheAssembledSystemsDirectSolve) {
+  for (const double mu : {0.0, 0.4}) {
+    const Linearised l(mu, 5e-3, true);
+    for (const double f : {30.0, 450.0, 1000.0, 2900.0}) {
+      const Complex s(0.0, 2.0 * kPi * f);
+      // The uncoupled bodies' pole sums against a direct solve of each body's own matrices: the assembled
+      // system with the contacts' stiffness k = 0 is not at hand, so compare the body blocks of the assembled
+      // system without coupling rows: H_b = Y_b (s² + sC_b + K_b)⁻¹ B_b + R_b.
+      for (Eigen::Index b = 0; b < l.track->bodies().count(); ++b) {
+        const SecondOrderSystem& body = l.track->bodies().body(b);
+        MatrixXcd impedance(body.size(), body.size());
+        for (Eigen::Index j = 0; j < body.size(); ++j) {
+          VectorXd unit = VectorXd::Unit(body.size(), j), c(body.size()), k(body.size());
+          body.damping_times(unit, c);
+          body.stiffness_times(unit, k);
+          impedance.col(j) = (s * s) * unit.cast<Complex>() + s * c.cast<Complex>() + k.cast<Complex>();
+        }
+        const MatrixXcd direct =
+            body.output_rows().cast<Complex>() * impedance.partialPivLu().solve(body.load().cast<Complex>()) +
+            body.static_correction().cast<Complex>();
+        // Round-off of a 2n-dimensional eigen-decomposition against an LU solve (measured 1.3e-13).
+        EXPECT_LT(relative(l.model->body_receptance(b, s), direct), 1e-12)
+            << "body " << b << " at " << f << " Hz";
+      }
+      // The low-rank formula (6.147) against the assembled system, to round-off (the issue asks 1e-10;
+      // measured 1e-13).
+      EXPECT_LT(relative(l.model->coupled_receptance(s), assembled_receptance(l.assembled, s)), 1e-11)
+          << "mu " << mu << " at " << f << " Hz";
+      // F from the receptances (6.146) and from the pole expansion (6.148): one formula, two evaluations.
+      EXPECT_LT(relative(l.model->expansion().characteristic(s), l.model->characteristic(s)), 1e-12);
+    }
+  }
+}
+
+// Every Aberth root against the dense eigenvalues of the assembled state matrix, both ways.
+void expect_same_spectrum(const Linearised& l, const RationalRoots& roots) {
+  const double balance = std::sqrt(l.assembled.stiffness.norm());
+  const MatrixXd a = l.state_matrix(balance);
+  const VectorXcd dense = Eigen::EigenSolver<MatrixXd>(a, false).eigenvalues();
+  ASSERT_EQ(static_cast<Eigen::Index>(roots.roots.size()), dense.size());
+  const double rho = dense.cwiseAbs().maxCoeff(), scale = a.norm();
+  for (Eigen::Index i = 0; i < dense.size(); ++i) {
+    double nearest = INFINITY;
+    for (const CoupledRoot& r : roots.roots) nearest = std::min(nearest, std::abs(r.value - dense(i)));
+    // The dense solver is backward stable, its eigenvalues within (condition) ε ‖Ã‖ of the exact ones:
+    // 1e-14 ‖Ã‖ allows a condition of ~50 (measured: 2.7e-16 ‖Ã‖); the spin's defective zero pair it finds
+    // only to √(ε) ‖Ã‖ (1e-7 ‖Ã‖ allowed).
+    EXPECT_LT(nearest, (std::abs(dense(i)) < 1e-6 * rho ? 1e-7 : 1e-14) * scale) << dense(i);
+  }
+}
+
+TEST(LinearisedModel, EigenvaluesEqualTheAssembledStateMatrixs) {
+  for (const double mu : {0.0, 0.4})
+    for (const bool damped : {true, false}) {
+      const Linearised l(mu, 5e-3, damped);
+      const RationalRoots roots = l.model->eigenvalues();
+      expect_same_spectrum(l, roots);
+      // The spin's double zero: its contact points move along x, which neither the normals see nor, with the
+      // slip of an attack angle (lateral), the forces drive: deflated, not lost.
+      long deflated = 0;
+      for (const CoupledRoot& r : roots.roots) deflated += r.deflated_pole != -1;
+      EXPECT_GE(deflated, 2);
+    }
+}
+
+TEST(LinearisedModel, WithoutFrictionAnUndampedSystemIsMarginallyStable) {
+  // μ = 0: the coupling k n nᵀ is symmetric and positive, the undamped bodies conservative, so every
+  // eigenvalue is on the imaginary axis (to round-off of ρ); with μ = 0.4 the coupling is not symmetric.
+  const Linearised l(0.0, 0.0, false);
+  const RationalRoots roots = l.model->eigenvalues();
+  double rho = 0.0, largest_real = 0.0;
+  for (const CoupledRoot& r : roots.roots) rho = std::max(rho, std::abs(r.value));
+  for (const CoupledRoot& r : roots.roots) largest_real = std::max(largest_real, std::abs(r.value.real()));
+  // The roots converge to 1e-13 |s| (RationalRootOptions::tolerance) and a real part is a difference of
+  // the poles' real parts (zero) and the coupling's: 1e-11 ρ (measured 1.0e-12 ρ).
+  EXPECT_LT(largest_real, 1e-11 * rho);
+}
+
+TEST(LinearisedModel, ModesAreEigenvectorsOfTheAssembledStateMatrix) {
+  const Linearised l(0.4, 5e-3, true);
+  const RationalRoots roots = l.model->eigenvalues();
+  const std::vector<CoupledMode> modes = l.model->modes(roots, 5000.0);
+  ASSERT_GT(modes.size(), 5u);
+  const double balance = std::sqrt(l.assembled.stiffness.norm());
+  const MatrixXd a = l.state_matrix(balance);
+  const double scale = a.norm();
+  for (const CoupledMode& m : modes) {
+    VectorXcd q(a.rows() / 2);
+    Eigen::Index at = 0;
+    for (const VectorXcd& c : m.coordinates) q.segment(at, c.size()) = c, at += c.size();
+    VectorXcd x(a.rows());
+    x << balance * q, m.eigenvalue * q;
+    // Backward error of the closed-form eigenvector (6.154) in the balanced coordinates: round-off of ‖Ã‖.
+    EXPECT_LT((a.cast<Complex>() * x - m.eigenvalue * x).norm(), 1e-13 * scale * x.norm()) << m.eigenvalue;
+    EXPECT_NEAR(m.energy_share.sum(), 1.0, 1e-14);
+    EXPECT_GE(m.frequency_hz(), 0.0);
+  }
+}
+
+TEST(LinearisedModel, AnalyticResponseEqualsTheAssembledSystemsExactIntegration) {
+  const Linearised l(0.4, 5e-3, true);
+  const RationalRoots roots = l.model->eigenvalues();
+  const auto roughness = [](double t, VectorXd& r) {
+    r.resize(2);
+    r << 1e-6 * std::sin(2.0 * kPi * 480.0 * t) * (1.0 - std::cos(2.0 * kPi * 60.0 * t)),
+        0.6e-6 * std::sin(2.0 * kPi * 1300.0 * t) * t / 0.02;
+  };
+  const TimeGrid grid{.t_end = 0.02, .step = 1e-5, .output_interval = 1e-4};
+  const LinearResponse response = analytic_response(*l.model, roots, roughness, grid);
+  EXPECT_LT(response.partial_fraction_error, 1e-10);
+
+  // The same system as one dense body driven by r, its outputs the contact approaches
+  // s = (I − QᵀRP)⁻¹(QᵀY q − r): in (6.144) terms, rows Qᵀ(Y_a) and feedthrough Qᵀ(D_r) − I... built from
+  // the assembled outputs: the approach is n·(y_wheel − y_rail) − r.
+  const AssembledLinearSystem& a = l.assembled;
+  MatrixXd q = MatrixXd::Zero(2, a.output_rows.rows());
+  for (Eigen::Index c = 0; c < 2; ++c) {
+    const LinearContactPoint& p = l.model->contacts()[c];
+    q.block<1, 3>(c, l.model->output_offset(p.wheel_body) + p.wheel_output) = p.law.normal.transpose();
+    q.block<1, 3>(c, l.model->output_offset(p.rail_body) + p.rail_output) -= p.law.normal.transpose();
+  }
+  const DenseSecondOrderSystem one(a.mass, a.damping, a.stiffness, a.roughness_load, q * a.output_rows,
+                                   q * a.roughness_feedthrough - MatrixXd::Identity(2, 2));
+  const IntegrationResult exact = integrate_decoupled(
+      one, [&](double t, VectorXd& f) { roughness(t, f); }, grid, DecoupledOptions{});
+  ASSERT_EQ(exact.outputs.cols(), response.approach.cols());
+  // Both are exact for the roughness held linear over a step: equal to round-off of 2000 steps' sums
+  // (measured 3.6e-15 of the largest approach).
+  EXPECT_LT((response.approach - exact.outputs).cwiseAbs().maxCoeff(),
+            1e-12 * exact.outputs.cwiseAbs().maxCoeff());
+}
+
+TEST(LinearisedModel, SingleWheelOnOneRailLeavesTheOtherRailAlone) {
+  const Linearised l(0.0, 0.0, true, {contact::Side::left});
+  EXPECT_EQ(l.model->contact_count(), 1);
+  const RationalRoots roots = l.model->eigenvalues();
+  expect_same_spectrum(l, roots);
+  // The right rail's own eigenvalues stay (deflated: no contact sees them).
+  long deflated = 0;
+  for (const CoupledRoot& r : roots.roots) deflated += r.deflated_pole != -1;
+  EXPECT_GE(deflated, 2 + 2 * 3);
+}
+
+TEST(LinearisedModel, RefusesFrictionWithoutASlipDirection) {
+  EXPECT_THROW(Linearised(0.4, 0.0, true), railmodal::InputError);
+  EXPECT_THROW(Linearised(NAN, 1e-3, true), railmodal::InputError);
+  EXPECT_THROW(Linearised(0.4, 0.2, true), railmodal::InputError);
+}
+
+}  // namespace
+}  // namespace railmodal::solver
