@@ -10,6 +10,8 @@
 #   make -C pipelines wheelset-track [CASE=quick|paper]  # the coupled wheelset on two rails: FOH, Newmark, reference
 #   make -C pipelines -j2 wheelset-track-study [CASE=quick|paper] [WT_STUDY_WHEELSET_MODES="12 60"] \
 #        [WT_STUDY_RAIL_MODES="40 200"] [WT_STUDY_DORMAND_PRINCE=yes|no]  # + the sweep over the mode counts
+#   make -C pipelines wheelset-track-linear [CASE=quick|paper]  # the linearised model: receptances, stability,
+#        analytic response against the non-linear run, figures
 # A stage also re-runs when its arguments change: each stage's arguments are kept in a .args file that
 # is rewritten only when they differ.
 
@@ -20,7 +22,8 @@ BIN       := $(abspath $(BUILD_DIR))/bin
 PYTHON    ?= /usr/bin/python3
 PIPE      := $(ROOT)/pipelines
 
-.PHONY: all beam1d rail-mesh rail rail-study wheelset wheelset-track wheelset-track-study contact-geometry clean
+.PHONY: all beam1d rail-mesh rail rail-study wheelset wheelset-track wheelset-track-study wheelset-track-linear \
+        contact-geometry clean
 all: beam1d
 
 # $(call args_file,path,arguments): path of a file holding `arguments`, rewritten only when they change.
@@ -258,7 +261,42 @@ $(WT_STUDY)/study.csv: $(PIPE)/plot/wheelset_track_study.py $(PIPE)/plot/wheelse
                        $(call args_file,$(WT_STUDY)/args/table,$(WT_STUDY_TABLE_ARGS))
 	$(PYTHON) $< --dir $(WT_STUDY) $(WT_STUDY_TABLE_ARGS) -o $@
 
+# The linearised model (cases/wheelset-track.mk; formulation §6.8): on the coupled run's scenario, the
+# receptances, the stability eigenvalues over WT_LINEAR_SPEEDS and, at the run's speed, over the mode pairs of
+# WT_LINEAR_WHEELSET_MODES / WT_LINEAR_RAIL_MODES (the convergence in the number of modes), the analytic
+# response without friction against the non-linear FOH run, and their figures (pipelines/plot/linear_*.py).
+WTL := $(WT)/linear
+WTL_OPTIONS := --attack-angle $(WT_ATTACK_ANGLE)
+WTL_PAIRS := $(join $(addprefix w,$(WT_LINEAR_WHEELSET_MODES)),$(addprefix -r,$(WT_LINEAR_RAIL_MODES)))
+WTL_INPUTS := $(BIN)/railmodal-linear $(WT)/scenario.toml $(WT_BODIES) $(call args_file,$(WTL)/args/options,$(WTL_OPTIONS))
+$(WTL)/receptance.csv: $(WTL_INPUTS)
+	$< receptance -s $(WT)/scenario.toml $(WTL_OPTIONS) --overwrite --quiet -o $@
+$(WTL)/stability.csv: $(WTL_INPUTS) $(call args_file,$(WTL)/args/speeds,$(WT_LINEAR_SPEEDS))
+	$< stability -s $(WT)/scenario.toml $(WTL_OPTIONS) --speeds $(subst $(eval) ,$(comma),$(strip $(WT_LINEAR_SPEEDS))) \
+	   --overwrite --quiet -o $@
+$(WTL)/response.linear_response.h5: $(WTL_INPUTS)
+	$< response -s $(WT)/scenario.toml $(WTL_OPTIONS) --friction 0 --overwrite --quiet -o $@
+# $(call wtl_pair,wheelset modes,rail modes): the stability at the run's speed on the first modes of each body.
+define wtl_pair
+$(WTL)/w$1-r$2.toml: $$(call args_file,$(WTL)/args/w$1-r$2,$(call wt_scenario_args,$(WT_DURATION)) $1 $2)
+	$$(call wt_scenario,$(WT_DURATION),$1,$2,$(WT)/)
+$(WTL)/w$1-r$2.stability.csv: $(WTL_INPUTS) $(WTL)/w$1-r$2.toml
+	$$< stability -s $(WTL)/w$1-r$2.toml $(WTL_OPTIONS) --overwrite --quiet -o $$@
+endef
+$(foreach p,$(WTL_PAIRS),$(eval $(call wtl_pair,$(patsubst w%,%,$(firstword $(subst -r, ,$p))),$(lastword $(subst -r, ,$p)))))
+$(WTL)/receptance.png: $(PIPE)/plot/linear_receptances.py $(WTL)/receptance.csv
+	$(PYTHON) $< $(WTL)/receptance.csv -o $(WTL)/receptance
+	@touch $@
+$(WTL)/stability.png: $(PIPE)/plot/linear_stability.py $(WTL)/stability.csv $(foreach p,$(WTL_PAIRS),$(WTL)/$p.stability.csv)
+	$(PYTHON) $< $(WTL)/stability.csv -o $(WTL)/stability
+	@touch $@
+$(WTL)/response.png: $(PIPE)/plot/linear_response.py $(WTL)/response.linear_response.h5 $(WT)/foh.coupled.h5
+	$(PYTHON) $< $(WTL)/response.linear_response.h5 $(WT)/foh.coupled.h5 -o $(WTL)/response
+	@touch $@
+comma := ,
+
 ifneq ($(WHEELSET_CASE_FILE),)
+wheelset-track-linear: $(WTL)/receptance.png $(WTL)/stability.png $(WTL)/response.png
 wheelset-track: $(WT)/summary.json
 ifneq ($(words $(WT_STUDY_WHEELSET_MODES)),$(words $(WT_STUDY_RAIL_MODES)))
 wheelset-track-study:
@@ -267,7 +305,7 @@ else
 wheelset-track-study: $(WT_STUDY)/study.csv
 endif
 else
-wheelset-track wheelset-track-study:
+wheelset-track wheelset-track-study wheelset-track-linear:
 	@echo "$@: no preset pipelines/cases/wheelset-$(CASE).mk (CASE=quick or paper)" >&2; exit 2
 endif
 

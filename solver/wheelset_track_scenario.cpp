@@ -4,9 +4,17 @@
 
 #include <string>
 
+#include "common/artifact.hpp"
 #include "common/error.hpp"
 #include "common/toml_fields.hpp"
 #include "common/toml_keys.hpp"
+#include "mesher/profile.hpp"
+#include "mesher/wheel_profile.hpp"
+#include "modal/reduced_model.hpp"
+#include "modal/solid_element.hpp"
+#include "modal/static_correction.hpp"
+#include "solver/model_systems.hpp"
+#include "solver/roughness.hpp"
 #include "solver/wheel_rail_interaction.hpp"
 
 namespace railmodal::solver {
@@ -117,6 +125,37 @@ nlohmann::json to_json(const WheelsetTrackScenario& s) {
         {"lateral_displacement", s.lateral_displacement},
         {"rail_load", s.rail_load}}},
       {"time", {{"end", s.grid.t_end}, {"step", s.grid.step}, {"output_interval", s.grid.output_interval}}}};
+}
+
+ModalBodyData read_modal_body(const BodyFiles& files, double speed, const std::string& what,
+                              std::vector<std::filesystem::path>& inputs) {
+  io::require_schema(files.modes, modal::kModesSchema, what + ".modes");
+  const Eigen::Index kept = files.mode_count > 0 ? files.mode_count : modal::stored_mode_count(files.modes);
+  ModalBodyData body{modal::read_reduced_model(files.modes, kept), std::nullopt};
+  inputs.push_back(files.modes);
+  if (!files.correction.empty()) {
+    io::require_schema(files.correction, modal::kStaticSchema, what + ".static");
+    body.correction = correction_for(files.correction, files.modes, body.model, speed);
+    inputs.push_back(files.correction);
+  }
+  return body;
+}
+
+RailRoughness read_rail_roughness(const std::filesystem::path& file) {
+  const UniformSeries series = read_sampled_roughness(file);
+  const double start = series.at(0.0);
+  return [series, start](double x) { return series.at(x) - start; };
+}
+
+contact::WheelsetQuasiStaticState scenario_quasi_static_state(const WheelsetTrackScenario& scenario) {
+  const contact::WheelsetTrackGeometry geometry(mesher::load_wheel_profile(scenario.wheel_profile),
+                                                mesher::load_profile(scenario.rail_profile));
+  const modal::SolidMaterial steel;
+  return contact::quasi_static_state(geometry, {.lateral_displacement = scenario.lateral_displacement,
+                                                .rail_load = scenario.rail_load,
+                                                .youngs_modulus = steel.young,
+                                                .poisson_ratio = steel.poisson,
+                                                .radii = scenario.hertz_radii});
 }
 
 }  // namespace railmodal::solver

@@ -36,4 +36,16 @@ WheelsetTrackScenario read_wheelset_track_scenario(const std::filesystem::path& 
 
 nlohmann::json to_json(const WheelsetTrackScenario& scenario);
 
+// What the coupled and the linearised tools read from a scenario. A body's modes (the first mode_count) and
+// its static correction at `speed`, each checked for its schema (InputError naming `what`, e.g. "wheelset",
+// and the file) and appended to `inputs`.
+ModalBodyData read_modal_body(const BodyFiles& files, double speed, const std::string& what,
+                              std::vector<std::filesystem::path>& inputs);
+// The roughness under a rail's contact from a railmodal.roughness artifact, from its value at the start
+// (eq. 6.133).
+RailRoughness read_rail_roughness(const std::filesystem::path& file);
+// The wheelset on its rails (§6.6): the two profiles' contact geometry at the scenario's lateral
+// displacement under its rail load, steel's elastic constants.
+contact::WheelsetQuasiStaticState scenario_quasi_static_state(const WheelsetTrackScenario& scenario);
+
 }  // namespace railmodal::solver

@@ -16,4 +16,7 @@ WT_DURATION := 1.0
 # No Dormand–Prince run by default (its cost per step grows as the square of the modes).
 WT_STUDY_WHEELSET_MODES := $(shell seq 8 8 400)
 WT_STUDY_RAIL_MODES := $(shell seq 40 40 2000)
+# The linearised model's convergence in the number of modes (make wheelset-track-linear).
+WT_LINEAR_WHEELSET_MODES := 100 200 300
+WT_LINEAR_RAIL_MODES := 500 1000 1500
 WT_STUDY_DORMAND_PRINCE := no

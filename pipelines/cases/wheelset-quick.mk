@@ -13,3 +13,6 @@ WT_DURATION := 0.05
 # The study sweep on the quick bodies: five pairs up to all stored modes (60 + 2 x 200).
 WT_STUDY_WHEELSET_MODES := 12 24 36 48 60
 WT_STUDY_RAIL_MODES := 40 80 120 160 200
+# The linearised model's convergence in the number of modes (make wheelset-track-linear).
+WT_LINEAR_WHEELSET_MODES := 24 48
+WT_LINEAR_RAIL_MODES := 80 160

@@ -15,3 +15,8 @@ WT_REFERENCE_ARGS := --rel-tol 1e-8 --abs-tol 1e-14
 # measured (the paper preset turns it off: hours at 4400 modes).
 WT_STUDY_DURATION = $(WT_DURATION)
 WT_STUDY_DORMAND_PRINCE := yes
+# The linearised model (make wheelset-track-linear, docs/usage.md): the angle of attack that gives the saturated
+# creep force its direction (5 mrad: a wheelset in a curve of a few hundred metres), the speeds of the stability
+# sweep, and the mode pairs of its convergence check (set by the preset).
+WT_ATTACK_ANGLE := 0.005
+WT_LINEAR_SPEEDS := 20 40 60 83.333333333333

@@ -13,3 +13,6 @@ target_link_libraries(railmodal-contact-force PRIVATE railmodal_solver)
 # railmodal-wheelset-track: the coupled wheelset on two rails over roughness (railmodal.coupled_result).
 add_executable(railmodal-wheelset-track railmodal-wheelset-track.cpp)
 target_link_libraries(railmodal-wheelset-track PRIVATE railmodal_solver)
+# railmodal-linear: the linearised wheelset/track model (receptances, stability, analytic response).
+add_executable(railmodal-linear railmodal-linear.cpp)
+target_link_libraries(railmodal-linear PRIVATE railmodal_solver OpenMP::OpenMP_CXX)

@@ -23,14 +23,7 @@
 #include "common/log.hpp"
 #include "common/option_checks.hpp"
 #include "common/stage_tool.hpp"
-#include "mesher/profile.hpp"
-#include "mesher/wheel_profile.hpp"
-#include "modal/reduced_model.hpp"
-#include "modal/solid_element.hpp"
-#include "modal/static_correction.hpp"
 #include "solver/coupled_integrators.hpp"
-#include "solver/model_systems.hpp"
-#include "solver/roughness.hpp"
 #include "solver/run_size.hpp"
 #include "solver/tools/scheme_options.hpp"
 #include "solver/wheelset_track.hpp"
@@ -42,27 +35,6 @@ namespace {
 
 inline constexpr const char* kCoupledResultSchema = "railmodal.coupled_result";
 inline constexpr int kCoupledResultVersion = 1;
-
-solver::ModalBodyData read_body(const solver::BodyFiles& files, double speed, const char* what,
-                                std::vector<std::filesystem::path>& inputs) {
-  io::require_schema(files.modes, modal::kModesSchema, std::string(what) + ".modes");
-  const Eigen::Index kept = files.mode_count > 0 ? files.mode_count : modal::stored_mode_count(files.modes);
-  solver::ModalBodyData body{modal::read_reduced_model(files.modes, kept), std::nullopt};
-  inputs.push_back(files.modes);
-  if (!files.correction.empty()) {
-    io::require_schema(files.correction, modal::kStaticSchema, std::string(what) + ".static");
-    body.correction = solver::correction_for(files.correction, files.modes, body.model, speed);
-    inputs.push_back(files.correction);
-  }
-  return body;
-}
-
-// The roughness under a rail's contact, from its value at the start (eq. 6.133).
-solver::RailRoughness roughness_of(const std::filesystem::path& file) {
-  const solver::UniformSeries series = solver::read_sampled_roughness(file);
-  const double start = series.at(0.0);
-  return [series, start](double x) { return series.at(x) - start; };
-}
 
 }  // namespace
 
@@ -90,25 +62,18 @@ int main(int argc, char** argv) {
     // 2. The bodies at speed V and the quasi-static state of the wheelset on its rails.
     tool.step("reading the modes");
     std::vector<std::filesystem::path> inputs{scenario_file};
-    const solver::ModalBodyData wheelset = read_body(scenario.wheelset, scenario.speed, "wheelset", inputs);
-    const solver::ModalBodyData rail = read_body(scenario.rail, scenario.speed, "rail", inputs);
+    const solver::ModalBodyData wheelset =
+        solver::read_modal_body(scenario.wheelset, scenario.speed, "wheelset", inputs);
+    const solver::ModalBodyData rail = solver::read_modal_body(scenario.rail, scenario.speed, "rail", inputs);
     tool.step("placing the wheelset on its rails");
-    const contact::WheelsetTrackGeometry geometry(mesher::load_wheel_profile(scenario.wheel_profile),
-                                                  mesher::load_profile(scenario.rail_profile));
-    const modal::SolidMaterial steel;
-    const contact::WheelsetQuasiStaticState state =
-        contact::quasi_static_state(geometry, {.lateral_displacement = scenario.lateral_displacement,
-                                               .rail_load = scenario.rail_load,
-                                               .youngs_modulus = steel.young,
-                                               .poisson_ratio = steel.poisson,
-                                               .radii = scenario.hertz_radii});
+    const contact::WheelsetQuasiStaticState state = solver::scenario_quasi_static_state(scenario);
     inputs.insert(inputs.end(), {scenario.wheel_profile, scenario.rail_profile, scenario.left_roughness,
                                  scenario.right_roughness});
     const solver::WheelsetTrackModel model(wheelset, rail, state, scenario.speed);
-    solver::WheelRailContacts contacts(model, state,
-                                       {scenario.speed, scenario.friction_coefficient, scenario.creep},
-                                       roughness_of(scenario.left_roughness),
-                                       roughness_of(scenario.right_roughness), adaptive ? 0.0 : grid.step);
+    solver::WheelRailContacts contacts(
+        model, state, {scenario.speed, scenario.friction_coefficient, scenario.creep},
+        solver::read_rail_roughness(scenario.left_roughness),
+        solver::read_rail_roughness(scenario.right_roughness), adaptive ? 0.0 : grid.step);
 
     // 3. Integrate from the quasi-static state.
     tool.step("integrating with the " + scheme + " scheme");
