@@ -97,6 +97,26 @@ std::vector<LinearContactPoint> wheelset_track_contacts(const WheelsetTrackModel
   return contacts;
 }
 
+DenseSecondOrderSystem rigid_wheel_along_normal(double mass, const Eigen::Vector3d& normal) {
+  if (!(mass > 0.0) || !std::isfinite(mass))
+    throw InputError(log::cat("rigid wheel: the mass must be finite and > 0, got ", mass));
+  return DenseSecondOrderSystem(MatrixXd(), MatrixXd::Zero(1, 1), MatrixXd::Zero(1, 1),
+                                normal.transpose() / std::sqrt(mass), normal / std::sqrt(mass));
+}
+
+Complex mass_on_rail_root(double mass, double stiffness, const std::function<Complex(Complex)>& rail_normal_receptance,
+                          Complex guess) {
+  const auto g = [&](Complex s) { return 1.0 + stiffness / (mass * s * s) + stiffness * rail_normal_receptance(s); };
+  Complex s = guess;
+  for (int i = 0; i < 100; ++i) {
+    const Complex h = 1e-7 * s, slope = (g(s + h) - g(s - h)) / (2.0 * h);  // central difference: 1e-14 relative
+    const Complex step = g(s) / slope;
+    s -= step;
+    if (std::abs(step) <= 1e-13 * std::abs(s)) return s;
+  }
+  throw NumericalError(log::cat("P2 resonance: no root of the mass-on-rail equation near ", guess));
+}
+
 LinearisedModel::~LinearisedModel() = default;
 
 LinearisedModel::LinearisedModel(const CoupledBodies& bodies, std::vector<LinearContactPoint> contacts,

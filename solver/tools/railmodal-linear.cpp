@@ -55,6 +55,7 @@ struct Options {
   bool without_modal_damping = false;
   // stability
   double band_max = 5000.0;
+  double rigid_wheel_mass = 0.0;  // > 0: the P2 check, a rigid wheel on the left rail instead of the wheelset
   std::vector<double> speeds;
 };
 
@@ -181,6 +182,31 @@ void run_receptance(StageTool& tool, const Options& o) {
             " rail modes; set-up ", l.model->setup_seconds(), " s, receptances ", seconds, " s");
 }
 
+// The P2 check (6.158a): a rigid wheel of mass M along the left contact's normal on the left rail through the
+// Hertz spring; its lowest oscillating coupled eigenvalue against the root of the mass-on-rail equation.
+void report_rigid_wheel(const solver::WheelsetTrackScenario& scenario, const contact::WheelsetQuasiStaticState& state,
+                        const Options& o) {
+  std::vector<std::filesystem::path> ignored;
+  const Linearised l = linearise(scenario, state, scenario.speed, o, ignored);
+  const contact::LinearisedContact& law = l.model->contacts()[0].law;
+  const solver::DenseSecondOrderSystem wheel = solver::rigid_wheel_along_normal(o.rigid_wheel_mass, law.normal);
+  const solver::CoupledBodies bodies({wheel, l.track->bodies().body(solver::WheelsetTrackModel::left_rail)});
+  const solver::LinearisedModel model(bodies, {{0, 1, 0, 0, 0, 0, law}});
+  const std::vector<solver::CoupledMode> modes = model.modes(model.eigenvalues(), o.band_max);
+  const solver::CoupledMode* p2 = nullptr;  // the most wheel-like oscillating mode
+  for (const solver::CoupledMode& m : modes)
+    if (m.eigenvalue.imag() > 0.0 && (!p2 || m.energy_share(0) > p2->energy_share(0))) p2 = &m;
+  if (!p2) throw NumericalError("P2 check: no oscillating coupled mode below --frequency-max");
+  const Eigen::Vector3cd n = law.normal.cast<Complex>();
+  const auto rail = [&](Complex s) { return Complex(n.transpose() * model.body_receptance(1, s) * n); };
+  const Complex root = solver::mass_on_rail_root(o.rigid_wheel_mass, law.stiffness, rail, p2->eigenvalue);
+  log::info("P2 check: a ", o.rigid_wheel_mass, " kg rigid wheel on the left rail (k = ", law.stiffness,
+            " N/m): coupled eigenvalue ", p2->frequency_hz(), " Hz (damping ratio ", -p2->eigenvalue.real() / std::abs(p2->eigenvalue),
+            ", wheel share ", p2->energy_share(0), "); mass on the spring on the rail's receptance ",
+            root.imag() / kTwoPi, " Hz; |difference| ", std::abs(root - p2->eigenvalue) / std::abs(root),
+            " relative; the mass on the Hertz spring alone ", std::sqrt(law.stiffness / o.rigid_wheel_mass) / kTwoPi, " Hz");
+}
+
 void run_stability(StageTool& tool, const Options& o) {
   // 1. The scenario; the speeds (its own by default).
   io::check_destination(o.output_file, tool.overwrite());
@@ -188,6 +214,7 @@ void run_stability(StageTool& tool, const Options& o) {
   std::vector<double> speeds = o.speeds.empty() ? std::vector<double>{scenario.speed} : o.speeds;
   const auto state = solver::scenario_quasi_static_state(scenario);
   std::vector<std::filesystem::path> inputs{o.scenario_file};
+  if (o.rigid_wheel_mass > 0.0) report_rigid_wheel(scenario, state, o);
 
   // 2. At each speed: the model, every coupled root (6.149–6.151), the modes in the band (6.154–6.155).
   std::ostringstream table;
@@ -344,6 +371,9 @@ int main(int argc, char** argv) {
       ->check(checks::positive());
   stability->add_option("--speeds", o.speeds, "speeds (m/s) of a sweep; default the scenario's")
       ->delimiter(',')
+      ->check(checks::positive());
+  stability->add_option("--rigid-wheel-mass", o.rigid_wheel_mass,
+                        "M (kg): also the P2 check, a rigid wheel of mass M on the left rail")
       ->check(checks::positive());
   stability->callback([&] { action = run_stability; });
   CLI::App* response =

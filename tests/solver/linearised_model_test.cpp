@@ -215,3 +215,44 @@ TEST(LinearisedModel, RefusesFrictionWithoutASlipDirection) {
 
 }  // namespace
 }  // namespace railmodal::solver
+
+namespace railmodal::solver {
+namespace {
+
+// The P2 resonance: a rigid wheel mass M moving along the contact normal, on the synthetic rail through the
+// Hertz spring k. Its coupled eigenvalue must be the root of the textbook characteristic equation of a mass
+// on a spring on the rail's receptance, 1 + k/(M s²) + k nᵀ H_r(s) n = 0, with H_r from the rail's modal sum
+// in closed form (its K and C are diagonal) — solved here by a scalar Newton iteration, no pole expansion.
+TEST(LinearisedModel, RigidWheelOnTheRailHasTheTextbookP2Resonance) {
+  const ModalBodyData r = rail();
+  const WheelsetTrackModel track(wheelset(), r, centred_state(), kSpeed);
+  const contact::LinearisedContact law = contact::linearised_contact(centred_state().left, {});
+  const double mass = 600.0;  // kg: about half a wheelset, the unsprung mass on one rail
+  const DenseSecondOrderSystem wheel = rigid_wheel_along_normal(mass, law.normal);
+  const CoupledBodies bodies({wheel, track.bodies().body(WheelsetTrackModel::left_rail)});
+  const LinearisedModel model(bodies, {{0, 1, 0, 0, 0, 0, law}});
+
+  // The closed form: the left rail's receptance along n, T Φ_c (K − ω² + iωC)⁻¹ Φ_cᵀ Tᵀ + T R Tᵀ.
+  const Eigen::Matrix3d axes = centred_state().left.rail_axes;
+  const auto rail_normal = [&](Complex s) {
+    const modal::ReducedModel& m = r.model;
+    Complex sum = 0.0;
+    const Eigen::Vector3d local = axes.transpose() * law.normal;
+    for (Eigen::Index j = 0; j < m.mode_count(); ++j) {
+      const double w = m.omega(j), phi = m.contact_rows.col(j).dot(local);
+      sum += phi * phi / (s * s + 2.0 * m.zeta(j) * w * s + w * w);
+    }
+    return sum + local.dot(r.correction->contact * local);
+  };
+  // Started well below the bare wheel-on-spring frequency √(k/M).
+  const Complex s = mass_on_rail_root(mass, law.stiffness, rail_normal, {0.0, std::sqrt(law.stiffness / mass) / 4.0});
+  double nearest = INFINITY;
+  for (const CoupledRoot& root : model.eigenvalues().roots) nearest = std::min(nearest, std::abs(root.value - s));
+  // Both to round-off (the Newton root to its 1e-13 and a finite-difference slope; the Aberth root to 1e-13).
+  EXPECT_LT(nearest, 1e-10 * std::abs(s)) << "P2 at " << s.imag() / (2.0 * kPi) << " Hz";
+  std::printf("P2 resonance %.4f Hz, damping ratio %.4f (mass on the Hertz spring alone: %.1f Hz)\n",
+              s.imag() / (2.0 * kPi), -s.real() / std::abs(s), std::sqrt(law.stiffness / mass) / (2.0 * kPi));
+}
+
+}  // namespace
+}  // namespace railmodal::solver
