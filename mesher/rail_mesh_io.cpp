@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/artifact.hpp"
@@ -225,7 +226,8 @@ template <class Values>
 void write_data_array(std::ostream& out, const std::string& attributes, const Values& values,
                       std::size_t per_line) {
   out << "<DataArray " << attributes << " format=\"ascii\">\n";
-  for (std::size_t k = 0; k < values.size(); ++k) out << values[k] << ((k + 1) % per_line ? ' ' : '\n');
+  const auto size = static_cast<std::size_t>(values.size());
+  for (std::size_t k = 0; k < size; ++k) out << values[k] << ((k + 1) % per_line ? ' ' : '\n');
   out << "</DataArray>\n";
 }
 
@@ -247,21 +249,73 @@ void write_cells(std::ostream& out, const std::vector<VtkCells>& blocks) {
   out << "</Cells>\n";
 }
 
+// Strings as VTK's XML writer stores a String array in ASCII: each one's characters as numbers, then 0.
+std::vector<int> string_codes(const std::vector<std::string>& strings) {
+  std::vector<int> codes;
+  for (const std::string& text : strings) {
+    for (const char c : text) codes.push_back(static_cast<unsigned char>(c));
+    codes.push_back(0);
+  }
+  return codes;
+}
+
+// Field data: one tuple per numeric array, the strings of a string array as its tuples.
+void write_field_data(std::ostream& out, const VtuArrays& arrays) {
+  if (arrays.field_numbers.empty() && arrays.field_strings.empty()) return;
+  out << "<FieldData>\n";
+  for (const auto& [name, values] : arrays.field_numbers)
+    write_data_array(out,
+                     "type=\"Float64\" Name=\"" + name + "\" NumberOfComponents=\"" +
+                         std::to_string(values.size()) + "\" NumberOfTuples=\"1\"",
+                     values, static_cast<std::size_t>(values.size()));
+  for (const auto& [name, strings] : arrays.field_strings) {
+    const std::vector<int> codes = string_codes(strings);
+    out << "<Array type=\"String\" Name=\"" << name << "\" NumberOfTuples=\"" << strings.size()
+        << "\" format=\"ascii\">\n";
+    for (std::size_t k = 0; k < codes.size(); ++k) out << codes[k] << ((k + 1) % 20 ? ' ' : '\n');
+    out << "\n</Array>\n";
+  }
+  out << "</FieldData>\n";
+}
+
+void require_arrays_of(Eigen::Index nodes, Eigen::Index cells, const VtuArrays& arrays) {
+  for (const auto& [name, values] : arrays.node_scalars)
+    if (values.size() != nodes)
+      throw std::invalid_argument("write_vtu: node array '" + name + "' has " +
+                                  std::to_string(values.size()) + " values");
+  for (const auto& [name, values] : arrays.cell_integers)
+    if (values.size() != cells)
+      throw std::invalid_argument("write_vtu: cell array '" + name + "' has " +
+                                  std::to_string(values.size()) + " values");
+}
+
 void write_vtu_file(const RailNodes& points, const Eigen::VectorXi& source,
                     const std::vector<VtkCells>& cells, const NodalVectorFields& fields,
-                    const std::filesystem::path& file) {
+                    const VtuArrays& arrays, const std::filesystem::path& file) {
   std::ofstream out(file);
   out.precision(std::numeric_limits<double>::max_digits10);  // the doubles read back exactly
   Eigen::Index cell_count = 0;
   for (const VtkCells& block : cells) cell_count += block.points.rows();
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-         "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
-      << points.rows() << "\" NumberOfCells=\"" << cell_count << "\">\n<PointData"
-      << (fields.names.empty() ? "" : " Vectors=\"" + fields.names.front() + "\"") << ">\n";
+         "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n";
+  write_field_data(out, arrays);
+  out << "<Piece NumberOfPoints=\"" << points.rows() << "\" NumberOfCells=\"" << cell_count
+      << "\">\n<PointData" << (fields.names.empty() ? "" : " Vectors=\"" + fields.names.front() + "\"")
+      << (arrays.node_scalars.empty() ? "" : " Scalars=\"" + arrays.node_scalars.front().first + "\"")
+      << ">\n";
   for (Eigen::Index k = 0; k < fields.values.cols(); ++k)
     write_data_array(out, "type=\"Float64\" Name=\"" + fields.names[k] + "\" NumberOfComponents=\"3\"",
                      drawn_values(source, fields, k), 3);
-  out << "</PointData>\n<Points>\n";
+  for (const auto& [name, values] : arrays.node_scalars)
+    write_data_array(out, "type=\"Float64\" Name=\"" + name + "\"", Eigen::VectorXd(values(source)), 10);
+  out << "</PointData>\n";
+  if (!arrays.cell_integers.empty()) {
+    out << "<CellData>\n";
+    for (const auto& [name, values] : arrays.cell_integers)
+      write_data_array(out, "type=\"Int32\" Name=\"" + name + "\"", values, 10);
+    out << "</CellData>\n";
+  }
+  out << "<Points>\n";
   write_data_array(out, "type=\"Float64\" NumberOfComponents=\"3\"",
                    std::vector<double>(points.data(), points.data() + points.size()), 3);
   out << "</Points>\n";
@@ -293,10 +347,39 @@ void write_msh(const std::filesystem::path& path, const std::string& model, cons
 }
 
 void write_vtu(const std::filesystem::path& path, const RailNodes& points, const Eigen::VectorXi& source,
-               const std::vector<VtkCells>& cells, const NodalVectorFields& fields) {
+               const std::vector<VtkCells>& cells, const NodalVectorFields& fields, const VtuArrays& arrays) {
+  Eigen::Index cell_count = 0;
+  for (const VtkCells& block : cells) cell_count += block.points.rows();
+  require_arrays_of(source.size() == 0 ? 0 : source.maxCoeff() + 1, cell_count, arrays);
   io::write_file_atomically(path, io::Overwrite::replace, [&](const std::filesystem::path& tmp) {
-    write_vtu_file(points, source, cells, fields, tmp);
+    write_vtu_file(points, source, cells, fields, arrays, tmp);
   });
+}
+
+VtkCells reversed_orientation(const VtkCells& cells) {
+  // Bottom and top faces swapped: VTK's corners 0.. and mid-edge nodes of the bottom face trade places
+  // with the top face's, the nodes on the edges between them stay (each edge is the same, run backwards).
+  static constexpr std::array<int, 20> hexahedron = {4,  5,  6, 7, 0,  1,  2,  3,  12, 13,
+                                                     14, 15, 8, 9, 10, 11, 16, 17, 18, 19};
+  static constexpr std::array<int, 15> wedge = {3, 4, 5, 0, 1, 2, 9, 10, 11, 6, 7, 8, 12, 13, 14};
+  auto permuted = [&](const auto& order) {
+    if (static_cast<std::size_t>(cells.points.cols()) != order.size())
+      throw std::invalid_argument("reversed_orientation: cells of the wrong node count");
+    VtkCells reversed{cells.type, decltype(VtkCells::points)(cells.points.rows(), cells.points.cols())};
+    for (std::size_t a = 0; a < order.size(); ++a)
+      reversed.points.col(static_cast<Eigen::Index>(a)) = cells.points.col(order[a]);
+    return reversed;
+  };
+  if (cells.type == kVtkQuadraticHexahedron) return permuted(hexahedron);
+  if (cells.type == kVtkQuadraticWedge) return permuted(wedge);
+  throw std::invalid_argument("reversed_orientation: VTK cell type " + std::to_string(cells.type));
+}
+
+VtkGrid rail_vtk_grid(const RailMesh& m) {
+  DrawnRailMesh drawn = drawn_mesh(m);
+  return {std::move(drawn.nodes),
+          std::move(drawn.source),
+          {vtk_cells(kVtkQuadraticHexahedron, drawn.elements, kVtkHex20FromGmsh)}};
 }
 
 void write_rail_msh(const RailMesh& m, const std::filesystem::path& path, const NodalVectorFields& fields) {
@@ -308,10 +391,9 @@ void write_rail_msh(const RailMesh& m, const std::filesystem::path& path, const 
 
 void write_rail_vtu(const RailMesh& m, const std::filesystem::path& path, const NodalVectorFields& fields) {
   require_fields_of(m.node_count(), fields, static_cast<Eigen::Index>(fields.names.size()), "write_rail_vtu");
-  const DrawnRailMesh drawn = drawn_mesh(m);
+  const VtkGrid grid = rail_vtk_grid(m);
   // The tools check the destination (and --overwrite) before meshing.
-  write_vtu(path, drawn.nodes, drawn.source,
-            {vtk_cells(kVtkQuadraticHexahedron, drawn.elements, kVtkHex20FromGmsh)}, fields);
+  write_vtu(path, grid.points, grid.source, grid.cells, fields);
 }
 
 }  // namespace railmodal::mesher

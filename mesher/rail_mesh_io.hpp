@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mesher/rail_mesh.hpp"
@@ -133,9 +134,38 @@ inline constexpr int kVtkQuadraticHexahedron = 25;
 inline constexpr std::array<int, 20> kVtkHex20FromGmsh = {0,  1, 2,  3,  4,  5,  6,  7,  8,  11,
                                                           13, 9, 16, 18, 19, 17, 10, 12, 14, 15};
 
+// VTK_QUADRATIC_WEDGE (its node order from gmsh's: wheelset_mesh_io.cpp).
+inline constexpr int kVtkQuadraticWedge = 26;
+
+// The cells, quadratic hexahedra or wedges, with their orientation reversed, as the points of a reflection
+// (det −1) need: VTK's bottom and top faces swapped, so no cell is drawn inside out. std::invalid_argument
+// for another type.
+VtkCells reversed_orientation(const VtkCells& cells);
+
+// A mesh as its .vtu draws it: the points, the mesh node each point shows, the cells block by block.
+struct VtkGrid {
+  RailNodes points;
+  Eigen::VectorXi source;
+  std::vector<VtkCells> cells;
+};
+// The drawn rail mesh (seam copies included) with its hexahedra in VTK's order.
+VtkGrid rail_vtk_grid(const RailMesh& mesh);
+
+// Further arrays of a .vtu beside the vector fields: scalars at the mesh nodes (drawn through `source` like
+// the fields; the first one active as the scalars), integers per cell (in the order of the cell blocks), and
+// field data, values of the whole grid: numbers (one tuple of size() components) and strings.
+struct VtuArrays {
+  std::vector<std::pair<std::string, Eigen::VectorXd>> node_scalars;
+  std::vector<std::pair<std::string, Eigen::VectorXi>> cell_integers;
+  std::vector<std::pair<std::string, Eigen::VectorXd>> field_numbers;
+  std::vector<std::pair<std::string, std::vector<std::string>>> field_strings;
+};
+
 // Writes the points, the cells (block after block) and one point-data array per field, the first one
-// active as the vectors to warp by, as a VTK XML unstructured grid: ASCII, full double precision, atomic.
+// active as the vectors to warp by, and the further arrays, as a VTK XML unstructured grid: ASCII, full
+// double precision, atomic. std::invalid_argument unless each further array has its size.
 void write_vtu(const std::filesystem::path& path, const RailNodes& points, const Eigen::VectorXi& source,
-               const std::vector<VtkCells>& cells, const NodalVectorFields& fields);
+               const std::vector<VtkCells>& cells, const NodalVectorFields& fields,
+               const VtuArrays& arrays = {});
 
 }  // namespace railmodal::mesher

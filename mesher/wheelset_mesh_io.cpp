@@ -141,7 +141,6 @@ void add_wheelset_mesh(const WheelsetMesh& m) {
 // their orientation. Then VTK's mid-edge nodes on its edges 0–1, 1–2, 2–0, 3–4, 4–5, 5–3, 0–3, 1–4, 2–5,
 // i.e. gmsh's edges 0–2 (node 7), 2–1 (9), 1–0 (6), 3–5 (13), 5–4 (14), 4–3 (12), 0–3 (8), 2–5 (11),
 // 1–4 (10) (mesher/wedge15_element.hpp).
-constexpr int kVtkQuadraticWedge = 26;
 constexpr std::array<int, 15> kVtkWedge15FromGmsh = {0, 2, 1, 3, 5, 4, 7, 9, 6, 13, 14, 12, 8, 11, 10};
 
 }  // namespace
@@ -157,11 +156,16 @@ void write_wheelset_vtu(const WheelsetMesh& m, const std::filesystem::path& path
                         const NodalVectorFields& fields) {
   require_fields_of(m.node_count(), fields, static_cast<Eigen::Index>(fields.names.size()),
                     "write_wheelset_vtu");
+  const VtkGrid grid = wheelset_vtk_grid(m);
   // The tools check the destination (and --overwrite) before meshing.
-  write_vtu(path, m.nodes, every_node(m),
-            {vtk_cells(kVtkQuadraticHexahedron, m.hexahedra, kVtkHex20FromGmsh),
-             vtk_cells(kVtkQuadraticWedge, m.wedges, kVtkWedge15FromGmsh)},
-            fields);
+  write_vtu(path, grid.points, grid.source, grid.cells, fields);
+}
+
+VtkGrid wheelset_vtk_grid(const WheelsetMesh& m) {
+  return {m.nodes,
+          every_node(m),
+          {vtk_cells(kVtkQuadraticHexahedron, m.hexahedra, kVtkHex20FromGmsh),
+           vtk_cells(kVtkQuadraticWedge, m.wedges, kVtkWedge15FromGmsh)}};
 }
 
 StoredWheelsetMesh read_wheelset_mesh(const std::filesystem::path& path) {

@@ -46,6 +46,9 @@ void write_wheelset_msh(const WheelsetMesh& mesh, const std::filesystem::path& p
 void write_wheelset_vtu(const WheelsetMesh& mesh, const std::filesystem::path& path,
                         const NodalVectorFields& fields = {});
 
+// The mesh's nodes with its hexahedra and wedges in VTK's order (the cells write_wheelset_vtu writes).
+VtkGrid wheelset_vtk_grid(const WheelsetMesh& mesh);
+
 // A railmodal.wheelset_mesh artifact as read back: the mesh and the material and geometry facts the
 // assembly needs from the description it was made from.
 struct StoredWheelsetMesh {

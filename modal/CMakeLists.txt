@@ -11,6 +11,7 @@ add_library(railmodal_modal
   mirror_split_eigensolver.cpp
   mirror_symmetry.cpp
   mode_export.cpp
+  placed_mode_shapes.cpp
   moving_load_closed_form.cpp
   reduced_model.cpp
   rotating_frame.cpp

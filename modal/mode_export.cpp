@@ -148,6 +148,14 @@ bool require_modes_on_mesh(const std::filesystem::path& modes_path, const std::f
   return false;
 }
 
+std::string require_mesh_schema(const std::filesystem::path& mesh_path, const std::string& what) {
+  const std::string schema = io::ArtifactReader::schema_of(mesh_path);
+  if (schema != mesher::kRailMeshSchema && schema != mesher::kWheelsetMeshSchema)
+    throw InputError("file " + quoted(mesh_path) + " is a " + schema + " artifact; " + what + " expects " +
+                     mesher::kRailMeshSchema + " or " + mesher::kWheelsetMeshSchema);
+  return schema;
+}
+
 void require_view_format(const std::filesystem::path& path) {
   const std::string extension = path.extension().string();
   if (extension != ".msh" && extension != ".vtu")

@@ -41,6 +41,10 @@ ChosenModes read_chosen_modes(const std::filesystem::path& modes_path,
 bool require_modes_on_mesh(const std::filesystem::path& modes_path, const std::filesystem::path& mesh_path,
                            Eigen::Index mesh_nodes);
 
+// The schema of `mesh_path`, a mesh that modes are drawn on (mesher::kRailMeshSchema or
+// kWheelsetMeshSchema); InputError naming the file and `what` (e.g. "--mesh") for another artifact.
+std::string require_mesh_schema(const std::filesystem::path& mesh_path, const std::string& what);
+
 // InputError unless `path` ends in .msh or .vtu (a tool checks before long work).
 void require_view_format(const std::filesystem::path& path);
 

@@ -21,6 +21,7 @@ add_library(railmodal_solver
   roughness.cpp
   uniform_series.cpp
   run_size.cpp
+  mode_shape_placement.cpp
 )
 target_include_directories(railmodal_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railmodal_solver PUBLIC railmodal_common railmodal_contact

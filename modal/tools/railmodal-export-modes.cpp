@@ -54,10 +54,7 @@ int main(int argc, char** argv) {
     // 2. Fail early on an output that cannot be written, a file of another kind and a missing selection.
     rmod::require_view_format(out_path);
     railmodal::io::check_destination(out_path, tool.overwrite());
-    const std::string schema = railmodal::io::ArtifactReader::schema_of(mesh_path);
-    if (schema != rm::kRailMeshSchema && schema != rm::kWheelsetMeshSchema)
-      throw railmodal::InputError("file '" + mesh_path + "' is a " + schema + " artifact; --mesh expects " +
-                                  rm::kRailMeshSchema + " or " + rm::kWheelsetMeshSchema);
+    const std::string schema = rmod::require_mesh_schema(mesh_path, "--mesh");
     railmodal::io::require_schema(modes_path, rmod::kModesSchema, "--modes-file");
     if (!select_option->count() && !count_option->count())
       throw railmodal::InputError("give the modes to export: --select LIST or --modes N");

@@ -25,3 +25,13 @@ railmodal_add_test(wheelset_track_test SOURCES wheelset_track_test.cpp LIBS rail
 railmodal_add_test(wheelset_track_tool_test SOURCES wheelset_track_tool_test.cpp LIBS railmodal_solver railmodal_modal)
 add_dependencies(wheelset_track_tool_test railmodal-wheelset-track railmodal-roughness)
 railmodal_add_test(linearised_model_test SOURCES linearised_model_test.cpp LIBS railmodal_solver railmodal_modal)
+# Coupled mode shapes on the placed wheelset and rails: Φη read back from the .vtu, the placement against the
+# contact geometry, the reflected rail's cells, bad inputs.
+railmodal_add_test(placed_mode_shapes_test SOURCES placed_mode_shapes_test.cpp
+  LIBS railmodal_solver railmodal_modal railmodal::gmsh)
+add_dependencies(placed_mode_shapes_test railmodal-mesh-rail railmodal-mesh-wheelset)
+# Time and peak memory of a coupled mode shape on a large rail, run by hand (not a test).
+add_executable(bench_placed_mode_shapes bench_placed_mode_shapes.cpp)
+target_link_libraries(bench_placed_mode_shapes PRIVATE railmodal_solver railmodal_modal)
+target_compile_definitions(bench_placed_mode_shapes PRIVATE RAILMODAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_placed_mode_shapes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -19,17 +19,24 @@ namespace railmodal::solver::synthetic {
 inline constexpr double kSpeed = 300.0 / 3.6;
 inline constexpr double kPi = std::numbers::pi;
 
+inline const contact::WheelsetTrackGeometry& s1002_on_uic60() {
+  static const contact::WheelsetTrackGeometry geometry(
+      mesher::load_wheel_profile(std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/s1002.toml"),
+      mesher::load_profile(std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/uic60.toml"));
+  return geometry;
+}
+
+// The S1002/UIC60 wheelset at lateral displacement y under DATA.md §1's axle load.
+inline contact::WheelsetQuasiStaticState quasi_static_at(double y) {
+  const modal::SolidMaterial steel;
+  return contact::quasi_static_state(s1002_on_uic60(), {.lateral_displacement = y,
+                                                        .rail_load = 120e3,
+                                                        .youngs_modulus = steel.young,
+                                                        .poisson_ratio = steel.poisson});
+}
+
 inline const contact::WheelsetQuasiStaticState& centred_state() {
-  static const contact::WheelsetQuasiStaticState state = [] {
-    const std::string source = RAILMODAL_SOURCE_DIR;
-    const contact::WheelsetTrackGeometry geometry(
-        mesher::load_wheel_profile(source + "/mesher/profiles/s1002.toml"),
-        mesher::load_profile(source + "/mesher/profiles/uic60.toml"));
-    const modal::SolidMaterial steel;
-    return contact::quasi_static_state(geometry, {.rail_load = 120e3,  // DATA.md §1's axle load
-                                                  .youngs_modulus = steel.young,
-                                                  .poisson_ratio = steel.poisson});
-  }();
+  static const contact::WheelsetQuasiStaticState state = quasi_static_at(0.0);
   return state;
 }
 
