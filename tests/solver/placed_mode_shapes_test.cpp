@@ -1,11 +1,11 @@
 // Coupled mode shapes drawn on the placed bodies (modal/placed_mode_shapes, solver/mode_shape_placement) on
 // a coarse cyclic UIC60 rail (mesh-rail, 360 nodes) and a coarse S1002 wheelset (mesh-wheelset, 7525 nodes)
-// with stand-in modes (smooth-free random columns: the writer does not care whether they solve an
-// eigenproblem), on the S1002/UIC60 quasi-static state. Checked against what the writer was not built from:
-// a dense Φη of the whole stored shapes; the contact geometry's own points and running surface (the wheel's
-// and the rail's material contact points land on the contact point, the rail's crown node on the running
-// surface, no rail point above the rail-top level, the wheel's tread node on or above the rail); the mirror
-// image of the left rail (the right one); the cells' corner Jacobians read back from the file; bad inputs.
+// with stand-in modes (random columns: the writer does not care whether they solve an eigenproblem), on
+// the S1002/UIC60 quasi-static state. Checked against what the writer was not built from: a dense Φη of the
+// whole stored shapes; the contact geometry's own points and running surface (the wheel's and the rail's
+// material contact points land on the contact point, the rail's crown node on the running surface, no rail
+// point above the rail-top level, the wheel's tread node on or above the rail); the mirror image of the
+// left rail (the right one); the cells' corner Jacobians read back from the file; bad inputs.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
