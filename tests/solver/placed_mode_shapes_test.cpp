@@ -235,15 +235,18 @@ double corner_volume(const Eigen::MatrixXd& points, const double* cell, int o, i
   return (at(a) - at(o)).cross(at(b) - at(o)).dot(at(c) - at(o));
 }
 
-TEST_F(PlacedModeShapes, NoCellIsInsideOutTheReflectedRailIncluded) {
-  modal::write_placed_mode_shapes(bodies(synthetic::centred_state()), {-1.0, 100.0}, "", file("mode.vtu"));
-  const ReadBack r = read_back(read_text(file("mode.vtu")));
+// The cells of each body written to `path` that are inside out, and the cells of each body.
+struct CellOrientation {
+  std::array<int, 3> inverted = {0, 0, 0}, cells = {0, 0, 0};
+};
+CellOrientation cell_orientation(const std::string& xml) {
+  const ReadBack r = read_back(xml);
   // VTK's positive orientation: a hexahedron's three edges from each corner right-handed (vtkHexahedron:
   // the face 0–1–2–3's normal points toward 4–5–6–7), a wedge's face 0–1–2 normal pointing away from 3–4–5
   // (vtkWedge).
   constexpr int kHexCorners[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
                                      {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
-  std::array<int, 3> inverted = {0, 0, 0}, checked = {0, 0, 0};
+  CellOrientation o;
   std::size_t start = 0;
   for (std::size_t cell = 0; cell < r.types.size(); ++cell) {
     const double* nodes = &r.connectivity[start];
@@ -254,15 +257,31 @@ TEST_F(PlacedModeShapes, NoCellIsInsideOutTheReflectedRailIncluded) {
       for (const auto& c : kHexCorners)
         positive = positive && corner_volume(r.points, nodes, c[0], c[1], c[2], c[3]) > 0;
     } else {
-      ASSERT_EQ(r.types[cell], mesher::kVtkQuadraticWedge);
+      EXPECT_EQ(r.types[cell], mesher::kVtkQuadraticWedge);
       positive =
           corner_volume(r.points, nodes, 0, 1, 2, 3) < 0 && corner_volume(r.points, nodes, 3, 5, 4, 0) < 0;
     }
-    inverted[b] += !positive;
-    ++checked[b];
+    o.inverted[b] += !positive;
+    ++o.cells[b];
   }
-  EXPECT_EQ(inverted, (std::array<int, 3>{0, 0, 0}));
-  EXPECT_EQ(checked[2], rail_.element_count());
+  return o;
+}
+
+TEST_F(PlacedModeShapes, NoCellIsInsideOutTheReflectedRailIncluded) {
+  std::vector<modal::PlacedBody> placed = bodies(synthetic::centred_state());
+  modal::write_placed_mode_shapes(placed, {-1.0, 100.0}, "", file("mode.vtu"));
+  CellOrientation o = cell_orientation(read_text(file("mode.vtu")));
+  EXPECT_EQ(o.inverted, (std::array<int, 3>{0, 0, 0}));
+  const auto wheelset_cells = static_cast<int>(wheelset_.hexahedra.rows() + wheelset_.wedges.rows());
+  EXPECT_EQ(o.cells, (std::array<int, 3>{wheelset_cells, static_cast<int>(rail_.element_count()),
+                                         static_cast<int>(rail_.element_count())}));
+  // The whole system mirrored (y → −y): the wheelset's hexahedra and wedges and the left rail reflected,
+  // the right rail's reflection undone; still none inside out.
+  for (modal::PlacedBody& body : placed)
+    body.placement = {kMirror * body.placement.axes, kMirror * body.placement.origin};
+  modal::write_placed_mode_shapes(placed, {-1.0, 100.0}, "", file("mirrored.vtu"));
+  o = cell_orientation(read_text(file("mirrored.vtu")));
+  EXPECT_EQ(o.inverted, (std::array<int, 3>{0, 0, 0}));
 }
 
 TEST_F(PlacedModeShapes, RejectsBadInputsNamingTheFilesAndWritesNothing) {
