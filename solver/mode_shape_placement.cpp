@@ -21,7 +21,7 @@ TrackPlacement track_placement(const contact::WheelsetQuasiStaticState& state) {
 }
 
 std::vector<modal::PlacedBody> placed_bodies(const contact::WheelsetQuasiStaticState& state,
-                                             const BodyFiles& wheelset, const BodyFiles& rail,
+                                             const MeshedBody& wheelset, const MeshedBody& rail,
                                              const Eigen::VectorXcd& wheelset_coordinates,
                                              const Eigen::VectorXcd& left_rail_coordinates,
                                              const Eigen::VectorXcd& right_rail_coordinates) {

@@ -22,14 +22,14 @@ struct TrackPlacement {
 TrackPlacement track_placement(const contact::WheelsetQuasiStaticState& state);
 
 // A body's mesh artifact and the modes artifact computed on it.
-struct BodyFiles {
+struct MeshedBody {
   std::filesystem::path mesh, modes;
 };
 
 // The bodies "wheelset", "left rail", "right rail" (both rails of the one rail's files) with their modal
 // coordinates η (those of their first modes) and placements, as write_placed_mode_shapes takes them.
 std::vector<modal::PlacedBody> placed_bodies(const contact::WheelsetQuasiStaticState& state,
-                                             const BodyFiles& wheelset, const BodyFiles& rail,
+                                             const MeshedBody& wheelset, const MeshedBody& rail,
                                              const Eigen::VectorXcd& wheelset_coordinates,
                                              const Eigen::VectorXcd& left_rail_coordinates,
                                              const Eigen::VectorXcd& right_rail_coordinates);

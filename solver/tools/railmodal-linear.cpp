@@ -33,6 +33,7 @@
 #include "common/stage_tool.hpp"
 #include "modal/reduced_model.hpp"
 #include "solver/linearised_wheelset_track.hpp"
+#include "solver/mode_shape_placement.hpp"
 #include "solver/run_size.hpp"
 #include "solver/wheelset_track.hpp"
 #include "solver/wheelset_track_scenario.hpp"
@@ -56,6 +57,9 @@ struct Options {
   // stability
   double band_max = 5000.0;
   double rigid_wheel_mass = 0.0;  // > 0: the P2 check, a rigid wheel on the left rail instead of the wheelset
+  // mode-shape
+  double near_frequency = 2100.0;
+  std::string wheelset_mesh, rail_mesh;
   std::vector<double> speeds;
 };
 
@@ -326,6 +330,48 @@ void run_response(StageTool& tool, const Options& o) {
             " s, partial fractions within ", response.partial_fraction_error);
 }
 
+// The mesh a modes artifact was computed on, by default beside it: x.modes.h5 -> x.mesh.h5.
+std::filesystem::path mesh_of(const std::string& given, const std::filesystem::path& modes) {
+  if (!given.empty()) return given;
+  std::string name = modes.filename().string();
+  const std::string suffix = ".modes.h5";
+  if (name.size() > suffix.size() && name.ends_with(suffix)) name.replace(name.size() - suffix.size(), suffix.size(), ".mesh.h5");
+  return modes.parent_path() / name;
+}
+
+void run_mode_shape(StageTool& tool, const Options& o) {
+  // 1. The scenario, the meshes (checked against the modes before any work), the model.
+  io::check_destination(o.output_file, tool.overwrite());
+  if (std::filesystem::path(o.output_file).extension() != ".vtu")
+    throw InputError("--out: '" + o.output_file + "': the placed mode shapes are a ParaView .vtu file");
+  const auto scenario = solver::read_wheelset_track_scenario(o.scenario_file);
+  const solver::MeshedBody wheelset{mesh_of(o.wheelset_mesh, scenario.wheelset.modes), scenario.wheelset.modes},
+      rail{mesh_of(o.rail_mesh, scenario.rail.modes), scenario.rail.modes};
+  std::vector<std::filesystem::path> inputs{o.scenario_file};
+  const auto state = solver::scenario_quasi_static_state(scenario);
+  const Linearised l = linearise(scenario, state, scenario.speed, o, inputs);
+
+  // 2. The coupled mode whose frequency is nearest the one asked for (6.154).
+  tool.step("finding the coupled eigenvalues");
+  const std::vector<solver::CoupledMode> modes = l.model->modes(l.model->eigenvalues(), 2.0 * o.near_frequency + 1.0);
+  const solver::CoupledMode* chosen = nullptr;
+  for (const solver::CoupledMode& m : modes)
+    if (!chosen || std::abs(m.frequency_hz() - o.near_frequency) < std::abs(chosen->frequency_hz() - o.near_frequency))
+      chosen = &m;
+  if (!chosen) throw NumericalError("mode-shape: no coupled mode below twice --near-frequency");
+
+  // 3. The bodies' fields Φ_b q_b placed in the track (one .vtu or .msh set).
+  tool.step("writing " + o.output_file);
+  const std::string description =
+      log::cat("coupled mode at ", chosen->frequency_hz(), " Hz, growth rate ", chosen->eigenvalue.real(),
+               " 1/s; energy shares wheelset ", chosen->energy_share(0), ", left rail ", chosen->energy_share(1),
+               ", right rail ", chosen->energy_share(2));
+  modal::write_placed_mode_shapes(solver::placed_bodies(state, wheelset, rail, chosen->coordinates[0],
+                                                        chosen->coordinates[1], chosen->coordinates[2]),
+                                  chosen->eigenvalue, description, o.output_file);
+  log::info("wrote ", o.output_file, ": ", description);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -380,6 +426,14 @@ int main(int argc, char** argv) {
       app.add_subcommand("response", "analytic contact-force response to the roughness (HDF5)");
   common(response);
   response->callback([&] { action = run_response; });
+
+  CLI::App* shape = app.add_subcommand("mode-shape", "the coupled mode nearest a frequency, the bodies placed in the track (.vtu)");
+  common(shape);
+  shape->add_option("--near-frequency", o.near_frequency, "frequency (Hz) the mode is nearest to")
+      ->check(checks::positive());
+  shape->add_option("--wheelset-mesh", o.wheelset_mesh, "wheelset mesh (default: beside its modes)");
+  shape->add_option("--rail-mesh", o.rail_mesh, "rail mesh (default: beside its modes)");
+  shape->callback([&] { action = run_mode_shape; });
 
   // 2. Run the chosen one.
   return tool.run(argc, argv, [&] { action(tool, o); });

@@ -81,8 +81,8 @@ class PlacedModeShapes : public railmodal::testing::ModeExportSuite {
     write_stand_in_modes(artifact("rail.modes.h5"), rail_.node_count(), kRailModes);
     write_stand_in_modes(artifact("wheelset.modes.h5"), wheelset_.node_count(), kWheelsetModes);
   }
-  static BodyFiles rail_files() { return {artifact("rail.mesh.h5"), artifact("rail.modes.h5")}; }
-  static BodyFiles wheelset_files() { return {artifact("wheelset.mesh.h5"), artifact("wheelset.modes.h5")}; }
+  static MeshedBody rail_files() { return {artifact("rail.mesh.h5"), artifact("rail.modes.h5")}; }
+  static MeshedBody wheelset_files() { return {artifact("wheelset.mesh.h5"), artifact("wheelset.modes.h5")}; }
   static std::vector<modal::PlacedBody> bodies(const contact::WheelsetQuasiStaticState& state) {
     return placed_bodies(state, wheelset_files(), rail_files(), random_coordinates(kWheelsetModes),
                          random_coordinates(kRailModes), random_coordinates(40));
