@@ -42,7 +42,8 @@ namespace {
 // A coupling below this many ulps of ρ moves its pole by less than a dense eigensolver's own backward error
 // (‖A‖ ε): the pole is the coupled eigenvalue (6.150).
 constexpr double kDeflationUlps = 4.0;
-// Multiple roots converge only to the square root of the working precision; anything worse is a failure.
+// A multiple root converges only linearly and is defined only to about √ε ρ (a dense solver's accuracy for
+// it, the spin's double zero among them); a root whose last correction exceeds that is a failure.
 constexpr double kAcceptedCorrection = 1e-8;
 
 struct Workspace {
@@ -179,17 +180,24 @@ RationalRoots coupled_roots(const PoleExpansion& e, const RationalRootOptions& o
     }
     z = next;
   }
+  Index worst = 0;
+  double worst_absolute = 0.0;
   for (Index k = 0; k < n; ++k) {
+    const double absolute = correction[k] * (std::abs(z[k]) + floor);
+    if (!(absolute <= worst_absolute)) worst = k, worst_absolute = absolute;
     result.largest_correction = std::max(result.largest_correction, correction[k]);
-    result.roots.push_back({z[k], -1, correction[k] * (std::abs(z[k]) + floor)});
+    result.roots.push_back({z[k], -1, absolute});
   }
-  if (!(result.largest_correction <= kAcceptedCorrection))
+  if (!(worst_absolute <= kAcceptedCorrection * rho))
     throw NumericalError(log::cat("coupled eigenvalues: the Aberth iteration did not converge in ",
                                   result.sweeps, " sweeps (largest relative correction ",
-                                  result.largest_correction, ")"));
+                                  result.largest_correction, ", at s = ", z[worst].real(),
+                                  z[worst].imag() < 0.0 ? " - " : " + ", std::abs(z[worst].imag()), "i)"));
   if (!(result.largest_correction <= options.tolerance))
-    log::info("coupled eigenvalues: largest relative correction ", result.largest_correction, " after ",
-              result.sweeps, " sweeps (clustered roots converge to about the square root of the precision)");
+    log::info("coupled eigenvalues: a root at ", z[worst].real(), z[worst].imag() < 0.0 ? " - " : " + ",
+              std::abs(z[worst].imag()), "i moved by ", worst_absolute,
+              " in the last sweep; largest relative correction ", result.largest_correction, " after ",
+              result.sweeps, " sweeps (multiple roots converge to about the square root of the precision)");
   return result;
 }
 

@@ -37,15 +37,20 @@ void require_correction_of(const ModalBodyData& body, double speed, const char* 
         log::cat(what, ": the static correction is at V = ", r.speed, " m/s, the run at ", speed));
 }
 
-// The wheelset's modal system at V (eq. 6.130): the rigid modes' ω set to exactly zero (the spin's ω is
-// round-off of the eigensolve, ~1e-3 rad/s), so its Jordan block is the exact one the integrators step.
+// The wheelset's modal system at V (eq. 6.130): a rigid mode's column of K̃(V) set to exactly zero — its ω
+// is round-off of the eigensolve (~1e-3 rad/s) and its projected V²A and V Kcw terms discretisation error
+// (−0.012 1/s² on the quick wheelset, a spurious real pair ±0.11 1/s; −1.4e-7 on the paper one), while a
+// rigid rotation of the axisymmetric wheelset in its bearings meets no stiffness at any speed — so that the
+// spin's zero eigenvalues are exact and its Jordan block the one the integrators step.
 std::unique_ptr<DenseSecondOrderSystem> wheelset_system(const ModalBodyData& body, double speed) {
   modal::ReducedModel model = body.model;
   for (const Index r : model.rigid_modes()) model.omega(r) = 0.0;
+  MatrixXd stiffness = modal::modal_stiffness(model, speed);
+  for (const Index r : model.rigid_modes()) stiffness.col(r).setZero();
   const MatrixXd rows = model.contact_rows;
-  return std::make_unique<DenseSecondOrderSystem>(
-      MatrixXd(), modal::modal_damping(model, speed), modal::modal_stiffness(model, speed), rows.transpose(),
-      rows, body.correction ? body.correction->contact : MatrixXd());
+  return std::make_unique<DenseSecondOrderSystem>(MatrixXd(), modal::modal_damping(model, speed),
+                                                  std::move(stiffness), rows.transpose(), rows,
+                                                  body.correction ? body.correction->contact : MatrixXd());
 }
 
 // A rail's rows in the model frame: T Φ_c, its correction T R Tᵀ (eq. 6.131).

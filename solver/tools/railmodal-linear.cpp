@@ -188,12 +188,13 @@ void run_receptance(StageTool& tool, const Options& o) {
 
 // The P2 check (6.158a): a rigid wheel of mass M along the left contact's normal on the left rail through the
 // Hertz spring; its lowest oscillating coupled eigenvalue against the root of the mass-on-rail equation.
-void report_rigid_wheel(const solver::WheelsetTrackScenario& scenario, const contact::WheelsetQuasiStaticState& state,
-                        const Options& o) {
+void report_rigid_wheel(const solver::WheelsetTrackScenario& scenario,
+                        const contact::WheelsetQuasiStaticState& state, const Options& o) {
   std::vector<std::filesystem::path> ignored;
   const Linearised l = linearise(scenario, state, scenario.speed, o, ignored);
   const contact::LinearisedContact& law = l.model->contacts()[0].law;
-  const solver::DenseSecondOrderSystem wheel = solver::rigid_wheel_along_normal(o.rigid_wheel_mass, law.normal);
+  const solver::DenseSecondOrderSystem wheel =
+      solver::rigid_wheel_along_normal(o.rigid_wheel_mass, law.normal);
   const solver::CoupledBodies bodies({wheel, l.track->bodies().body(solver::WheelsetTrackModel::left_rail)});
   const solver::LinearisedModel model(bodies, {{0, 1, 0, 0, 0, 0, law}});
   const std::vector<solver::CoupledMode> modes = model.modes(model.eigenvalues(), o.band_max);
@@ -205,10 +206,12 @@ void report_rigid_wheel(const solver::WheelsetTrackScenario& scenario, const con
   const auto rail = [&](Complex s) { return Complex(n.transpose() * model.body_receptance(1, s) * n); };
   const Complex root = solver::mass_on_rail_root(o.rigid_wheel_mass, law.stiffness, rail, p2->eigenvalue);
   log::info("P2 check: a ", o.rigid_wheel_mass, " kg rigid wheel on the left rail (k = ", law.stiffness,
-            " N/m): coupled eigenvalue ", p2->frequency_hz(), " Hz (damping ratio ", -p2->eigenvalue.real() / std::abs(p2->eigenvalue),
-            ", wheel share ", p2->energy_share(0), "); mass on the spring on the rail's receptance ",
-            root.imag() / kTwoPi, " Hz; |difference| ", std::abs(root - p2->eigenvalue) / std::abs(root),
-            " relative; the mass on the Hertz spring alone ", std::sqrt(law.stiffness / o.rigid_wheel_mass) / kTwoPi, " Hz");
+            " N/m): coupled eigenvalue ", p2->frequency_hz(), " Hz (damping ratio ",
+            -p2->eigenvalue.real() / std::abs(p2->eigenvalue), ", wheel share ", p2->energy_share(0),
+            "); mass on the spring on the rail's receptance ", root.imag() / kTwoPi, " Hz; |difference| ",
+            std::abs(root - p2->eigenvalue) / std::abs(root),
+            " relative; the mass on the Hertz spring alone ",
+            std::sqrt(law.stiffness / o.rigid_wheel_mass) / kTwoPi, " Hz");
 }
 
 void run_stability(StageTool& tool, const Options& o) {
@@ -335,7 +338,8 @@ std::filesystem::path mesh_of(const std::string& given, const std::filesystem::p
   if (!given.empty()) return given;
   std::string name = modes.filename().string();
   const std::string suffix = ".modes.h5";
-  if (name.size() > suffix.size() && name.ends_with(suffix)) name.replace(name.size() - suffix.size(), suffix.size(), ".mesh.h5");
+  if (name.size() > suffix.size() && name.ends_with(suffix))
+    name.replace(name.size() - suffix.size(), suffix.size(), ".mesh.h5");
   return modes.parent_path() / name;
 }
 
@@ -345,7 +349,8 @@ void run_mode_shape(StageTool& tool, const Options& o) {
   if (std::filesystem::path(o.output_file).extension() != ".vtu")
     throw InputError("--out: '" + o.output_file + "': the placed mode shapes are a ParaView .vtu file");
   const auto scenario = solver::read_wheelset_track_scenario(o.scenario_file);
-  const solver::MeshedBody wheelset{mesh_of(o.wheelset_mesh, scenario.wheelset.modes), scenario.wheelset.modes},
+  const solver::MeshedBody wheelset{mesh_of(o.wheelset_mesh, scenario.wheelset.modes),
+                                    scenario.wheelset.modes},
       rail{mesh_of(o.rail_mesh, scenario.rail.modes), scenario.rail.modes};
   std::vector<std::filesystem::path> inputs{o.scenario_file};
   const auto state = solver::scenario_quasi_static_state(scenario);
@@ -353,10 +358,12 @@ void run_mode_shape(StageTool& tool, const Options& o) {
 
   // 2. The coupled mode whose frequency is nearest the one asked for (6.154).
   tool.step("finding the coupled eigenvalues");
-  const std::vector<solver::CoupledMode> modes = l.model->modes(l.model->eigenvalues(), 2.0 * o.near_frequency + 1.0);
+  const std::vector<solver::CoupledMode> modes =
+      l.model->modes(l.model->eigenvalues(), 2.0 * o.near_frequency + 1.0);
   const solver::CoupledMode* chosen = nullptr;
   for (const solver::CoupledMode& m : modes)
-    if (!chosen || std::abs(m.frequency_hz() - o.near_frequency) < std::abs(chosen->frequency_hz() - o.near_frequency))
+    if (!chosen ||
+        std::abs(m.frequency_hz() - o.near_frequency) < std::abs(chosen->frequency_hz() - o.near_frequency))
       chosen = &m;
   if (!chosen) throw NumericalError("mode-shape: no coupled mode below twice --near-frequency");
 
@@ -364,8 +371,8 @@ void run_mode_shape(StageTool& tool, const Options& o) {
   tool.step("writing " + o.output_file);
   const std::string description =
       log::cat("coupled mode at ", chosen->frequency_hz(), " Hz, growth rate ", chosen->eigenvalue.real(),
-               " 1/s; energy shares wheelset ", chosen->energy_share(0), ", left rail ", chosen->energy_share(1),
-               ", right rail ", chosen->energy_share(2));
+               " 1/s; energy shares wheelset ", chosen->energy_share(0), ", left rail ",
+               chosen->energy_share(1), ", right rail ", chosen->energy_share(2));
   modal::write_placed_mode_shapes(solver::placed_bodies(state, wheelset, rail, chosen->coordinates[0],
                                                         chosen->coordinates[1], chosen->coordinates[2]),
                                   chosen->eigenvalue, description, o.output_file);
@@ -418,8 +425,9 @@ int main(int argc, char** argv) {
   stability->add_option("--speeds", o.speeds, "speeds (m/s) of a sweep; default the scenario's")
       ->delimiter(',')
       ->check(checks::positive());
-  stability->add_option("--rigid-wheel-mass", o.rigid_wheel_mass,
-                        "M (kg): also the P2 check, a rigid wheel of mass M on the left rail")
+  stability
+      ->add_option("--rigid-wheel-mass", o.rigid_wheel_mass,
+                   "M (kg): also the P2 check, a rigid wheel of mass M on the left rail")
       ->check(checks::positive());
   stability->callback([&] { action = run_stability; });
   CLI::App* response =
@@ -427,7 +435,8 @@ int main(int argc, char** argv) {
   common(response);
   response->callback([&] { action = run_response; });
 
-  CLI::App* shape = app.add_subcommand("mode-shape", "the coupled mode nearest a frequency, the bodies placed in the track (.vtu)");
+  CLI::App* shape = app.add_subcommand(
+      "mode-shape", "the coupled mode nearest a frequency, the bodies placed in the track (.vtu)");
   common(shape);
   shape->add_option("--near-frequency", o.near_frequency, "frequency (Hz) the mode is nearest to")
       ->check(checks::positive());
