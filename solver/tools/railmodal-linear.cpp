@@ -53,6 +53,8 @@ struct Options {
   double friction = -1.0;  // μ; < 0: the scenario's
   // receptance
   double receptance_max = 3000.0, frequency_step = 1.0, stiffness_damping = 0.0;
+  std::vector<double>
+      check_frequencies;  // the low-rank formula against a direct solve of the assembled system
   bool without_modal_damping = false;
   // stability
   double band_max = 5000.0;
@@ -145,6 +147,27 @@ std::vector<Column> receptance_columns(const solver::LinearisedModel& m,
   return c;
 }
 
+// (6.147) against a direct dense solve of the assembled system (6.144) at each check frequency: the largest
+// entry's difference over the largest entry, logged.
+void check_against_assembled(const solver::LinearisedModel& model, const std::vector<double>& frequencies) {
+  if (frequencies.empty()) return;
+  log::Stopwatch clock;
+  const solver::AssembledLinearSystem a = model.assembled();
+  for (const double f : frequencies) {
+    const Complex s(0.0, kTwoPi * f);
+    const Eigen::MatrixXcd impedance =
+        (s * s) * a.mass.cast<Complex>() + s * a.damping.cast<Complex>() + a.stiffness.cast<Complex>();
+    const Eigen::MatrixXcd direct =
+        a.output_rows.cast<Complex>() * impedance.partialPivLu().solve(a.external_load.cast<Complex>()) +
+        a.external_feedthrough.cast<Complex>();
+    const double difference =
+        (model.coupled_receptance(s) - direct).cwiseAbs().maxCoeff() / direct.cwiseAbs().maxCoeff();
+    log::info("check at ", f, " Hz: the low-rank formula (6.147) against a direct solve of the assembled ",
+              a.mass.rows(), "-coordinate system: ", difference, " of the largest entry");
+  }
+  log::info("checks: ", clock.lap(), " s");
+}
+
 void run_receptance(StageTool& tool, const Options& o) {
   // 1. The scenario and the linearised model at its speed.
   io::check_destination(o.output_file, tool.overwrite());
@@ -168,6 +191,7 @@ void run_receptance(StageTool& tool, const Options& o) {
           (columns[c].coupled ? coupled : uncoupled)(columns[c].output, columns[c].load);
   }
   const double seconds = clock.lap();
+  check_against_assembled(*l.model, o.check_frequencies);
 
   // 3. The CSV: frequency, then magnitude and phase of each.
   io::write_text_file(o.output_file, tool.overwrite(), [&](std::ostream& out) {
@@ -414,6 +438,11 @@ int main(int argc, char** argv) {
   receptance->add_option("--frequency-max", o.receptance_max, "highest frequency (Hz)")
       ->check(checks::positive());
   receptance->add_option("--frequency-step", o.frequency_step, "frequency resolution (Hz)")
+      ->check(checks::positive());
+  receptance
+      ->add_option("--check-frequencies", o.check_frequencies,
+                   "frequencies (Hz) at which to check against a dense solve of the assembled system")
+      ->delimiter(',')
       ->check(checks::positive());
   receptance->callback([&] { action = run_receptance; });
   CLI::App* stability =
