@@ -104,12 +104,15 @@ DenseSecondOrderSystem rigid_wheel_along_normal(double mass, const Eigen::Vector
                                 normal.transpose() / std::sqrt(mass), normal / std::sqrt(mass));
 }
 
-Complex mass_on_rail_root(double mass, double stiffness, const std::function<Complex(Complex)>& rail_normal_receptance,
-                          Complex guess) {
-  const auto g = [&](Complex s) { return 1.0 + stiffness / (mass * s * s) + stiffness * rail_normal_receptance(s); };
+Complex mass_on_rail_root(double mass, double stiffness,
+                          const std::function<Complex(Complex)>& rail_normal_receptance, Complex guess) {
+  const auto g = [&](Complex s) {
+    return 1.0 + stiffness / (mass * s * s) + stiffness * rail_normal_receptance(s);
+  };
   Complex s = guess;
   for (int i = 0; i < 100; ++i) {
-    const Complex h = 1e-7 * s, slope = (g(s + h) - g(s - h)) / (2.0 * h);  // central difference: 1e-14 relative
+    const Complex h = 1e-7 * s,
+                  slope = (g(s + h) - g(s - h)) / (2.0 * h);  // central difference: 1e-14 relative
     const Complex step = g(s) / slope;
     s -= step;
     if (std::abs(step) <= 1e-13 * std::abs(s)) return s;
@@ -164,7 +167,8 @@ LinearisedModel::LinearisedModel(const CoupledBodies& bodies, std::vector<Linear
     if (p.block_matrix.size())
       expansion_.blocks.push_back({p.block_matrix.cast<Complex>(),
                                    (q.transpose() * p.block_outputs).cast<Complex>(),
-                                   (p.block_inputs * d).cast<Complex>()});
+                                   (p.block_inputs * d).cast<Complex>(), q.norm() * p.block_outputs.norm(),
+                                   p.block_inputs.norm() * d.norm()});
   }
   setup_seconds_ = bases_.seconds() + clock.lap();
 }

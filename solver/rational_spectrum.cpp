@@ -45,6 +45,10 @@ constexpr double kDeflationUlps = 4.0;
 // A multiple root converges only linearly and is defined only to about √ε ρ (a dense solver's accuracy for
 // it, the spin's double zero among them); a root whose last correction exceeds that is a failure.
 constexpr double kAcceptedCorrection = 1e-8;
+// A block's coupling below this fraction of its scale is round-off of its shapes (the spin's contact rows
+// along the normals: its contact points move along x; the FE eigenvector's y, z there are ~1e-12 of its
+// size).
+constexpr double kRoundOffCoupling = 1e-9;
 
 struct Workspace {
   const PoleExpansion& e;
@@ -147,7 +151,9 @@ RationalRoots coupled_roots(const PoleExpansion& e, const RationalRootOptions& o
   for (size_t gi = 0; gi < e.blocks.size(); ++gi) {
     const PoleExpansion::Block& g = e.blocks[gi];
     const VectorXcd eig = g.matrix.eigenvalues();
-    const bool silent = g.observed.norm() * g.driven.norm() <= tiny * e.constant.norm();
+    const bool silent = g.observed.norm() * g.driven.norm() <= tiny * e.constant.norm() ||
+                        g.observed.norm() <= kRoundOffCoupling * g.observed_scale ||
+                        g.driven.norm() <= kRoundOffCoupling * g.driven_scale;
     if (!silent) w.live_blocks.push_back(static_cast<Index>(gi));
     for (Index j = 0; j < eig.size(); ++j) {
       if (silent)

@@ -29,6 +29,10 @@ struct PoleExpansion {
     Eigen::MatrixXcd matrix;    // T_g (nb × nb)
     Eigen::MatrixXcd observed;  // A_g (nc × nb)
     Eigen::MatrixXcd driven;    // B_g (nb × nc)
+    // ‖A_g‖ and ‖B_g‖ as large as the block's outputs and loads could make them (‖Q‖‖Y Z‖, ‖W 𝔹‖‖P‖): a
+    // block whose A_g or B_g is below 1e-9 of it is seen or driven by the contacts only through the
+    // round-off of its shapes, and is deflated (6.150); 0: no such scale.
+    double observed_scale = 0.0, driven_scale = 0.0;
   };
   std::vector<Block> blocks;
 
