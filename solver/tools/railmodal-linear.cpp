@@ -60,7 +60,7 @@ struct Options {
   double band_max = 5000.0;
   double rigid_wheel_mass = 0.0;  // > 0: the P2 check, a rigid wheel on the left rail instead of the wheelset
   // mode-shape
-  double near_frequency = 2100.0;
+  double near_frequency = 2100.0, least_wheelset_share = 0.0;
   std::string wheelset_mesh, rail_mesh;
   std::vector<double> speeds;
 };
@@ -469,6 +469,10 @@ int main(int argc, char** argv) {
   common(shape);
   shape->add_option("--near-frequency", o.near_frequency, "frequency (Hz) the mode is nearest to")
       ->check(checks::positive());
+  shape
+      ->add_option("--least-wheelset-share", o.least_wheelset_share,
+                   "only modes with at least this share of their energy in the wheelset (0..1)")
+      ->check(checks::in_range(0.0, 1.0));
   shape->add_option("--wheelset-mesh", o.wheelset_mesh, "wheelset mesh (default: beside its modes)");
   shape->add_option("--rail-mesh", o.rail_mesh, "rail mesh (default: beside its modes)");
   shape->callback([&] { action = run_mode_shape; });
