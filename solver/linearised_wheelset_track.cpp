@@ -233,7 +233,7 @@ std::vector<CoupledMode> LinearisedModel::modes(const RationalRoots& roots, doub
     modes[r].eigenvalue = chosen[r]->value;
     modes[r].deflated = chosen[r]->deflated_pole != -1;
     modes[r].coordinates.resize(body_count);
-    if (!modes[r].deflated) nulls[r] = root_vectors(expansion_, chosen[r]->value).right;
+    if (!modes[r].deflated) nulls[r] = root_vectors(roots.reduced, chosen[r]->value).right;
   }
   for (Index b = 0; b < body_count; ++b) {
     const SecondOrderSystem& body = bodies_.body(b);
@@ -265,8 +265,12 @@ std::vector<CoupledMode> LinearisedModel::modes(const RationalRoots& roots, doub
       }
       const VectorXcd driven =
           expansion_.driven.middleCols(pole_offsets_[b], p.poles.size()).transpose() * nulls[r];
-      for (Index local = 0; local < p.poles.size(); ++local)
-        (p.conjugate[local] ? conjugate : direct)(p.column[local], r) = driven(local) / (s - p.poles(local));
+      for (Index local = 0; local < p.poles.size(); ++local) {
+        const Complex gap =
+            s - p.poles(local);  // zero only on a deflated pole, which the root does not excite
+        (p.conjugate[local] ? conjugate : direct)(p.column[local], r) =
+            gap != 0.0 ? driven(local) / gap : 0.0;
+      }
       if (p.block_matrix.size()) {
         const MatrixXd d = drive_.middleRows(load_offset(b), body.load_count());
         const MatrixXcd shifted =
@@ -341,7 +345,7 @@ constexpr double kCheckFrequencies[] = {7.0, 113.0, 997.0, 4001.0};
 LinearResponse analytic_response(const LinearisedModel& model, const RationalRoots& roots,
                                  const ContactRoughness& roughness, const TimeGrid& grid) {
   Stopwatch clock;
-  const PoleExpansion& e = model.expansion();
+  const PoleExpansion& e = roots.reduced;
   const Index nc = model.contact_count();
   // The roots F⁻¹ has poles at: the non-deflated ones; a conjugate pair once, weight 2 (2 Re) (6.156).
   std::vector<Complex> values;
@@ -361,6 +365,12 @@ LinearResponse analytic_response(const LinearisedModel& model, const RationalRoo
     const Complex s = real ? Complex(r.value.real(), 0.0) : r.value;
     const RootVectors v = root_vectors(e, s);
     const Complex norm = v.left.transpose() * e.characteristic_derivative(s) * v.right;
+    if (!std::isfinite(std::abs(norm)) || !(std::abs(norm) > 0.0) || !v.right.allFinite() ||
+        !v.left.allFinite()) {
+      throw NumericalError(log::cat(
+          "analytic response: no residue at the coupled root ", s.real(), s.imag() < 0.0 ? " - " : " + ",
+          std::abs(s.imag()), "i (wᵀF'z = ", std::abs(norm), "): a root on a pole of F or a multiple root"));
+    }
     values.push_back(s);
     weights.push_back(real ? 1.0 : 2.0);
     outputs.push_back(v.right);
@@ -380,8 +390,9 @@ LinearResponse analytic_response(const LinearisedModel& model, const RationalRoo
       if (weights[k] > 1.5) sum += residue.conjugate() / (s - std::conj(values[k]));
     }
     const MatrixXcd exact = e.characteristic(s).inverse();
-    result.partial_fraction_error =
-        std::max(result.partial_fraction_error, (sum - exact).norm() / exact.norm());
+    const double error = (sum - exact).norm() / exact.norm();
+    if (std::isnan(error) || error > result.partial_fraction_error) result.partial_fraction_error = error;
+    if (std::isnan(error)) break;  // NaN stays: it fails every gate
   }
 
   // Exact FOH steps of ξ_k' = μ_k ξ_k + g_kᵀ r (4.8), s = −F∞⁻¹ r − Σ_k w_k Re(z_k ξ_k).

@@ -40,15 +40,15 @@ std::vector<LinearContactPoint> wheelset_track_contacts(const WheelsetTrackModel
                                                         const std::vector<contact::Side>& sides = {
                                                             contact::Side::left, contact::Side::right});
 
-// The P2 check's wheel (the reference study's single-degree-of-freedom sanity case): a rigid mass M that moves
-// along the contact normal n alone, as one mass-normalised coordinate q = √M u (M = 1, no stiffness, load and
-// output rows n/√M).
+// The P2 check's wheel (the reference study's single-degree-of-freedom sanity case): a rigid mass M that
+// moves along the contact normal n alone, as one mass-normalised coordinate q = √M u (M = 1, no stiffness,
+// load and output rows n/√M).
 DenseSecondOrderSystem rigid_wheel_along_normal(double mass, const Eigen::Vector3d& normal);
 
 // The root near `guess` of the mass on the Hertz spring k on the rail's receptance (6.158a):
 // 1 + k/(M s²) + k nᵀ H_r(s) n = 0, by a scalar Newton iteration (NumericalError if it does not converge).
-Complex mass_on_rail_root(double mass, double stiffness, const std::function<Complex(Complex)>& rail_normal_receptance,
-                          Complex guess);
+Complex mass_on_rail_root(double mass, double stiffness,
+                          const std::function<Complex(Complex)>& rail_normal_receptance, Complex guess);
 
 // One coupled eigenvalue with what its mode is made of.
 struct CoupledMode {

@@ -45,10 +45,13 @@ constexpr double kDeflationUlps = 4.0;
 // A multiple root converges only linearly and is defined only to about √ε ρ (a dense solver's accuracy for
 // it, the spin's double zero among them); a root whose last correction exceeds that is a failure.
 constexpr double kAcceptedCorrection = 1e-8;
-// A block's coupling below this fraction of its scale is round-off of its shapes (the spin's contact rows
-// along the normals: its contact points move along x; the FE eigenvector's y, z there are ~1e-12 of its
-// size).
-constexpr double kRoundOffCoupling = 1e-9;
+// A block's coupling below this fraction of its scale is the error of its shapes: the spin's contact points
+// move along x by geometry, yet the FE spin eigenvector's normal part there is 4e-5 of its scale on the paper
+// wheelset (its ω is ~1e-3 rad/s, not 0, so it mixes with the suspended modes). Kept, such a coupling splits
+// the spin's exact double zero into a pair ~√(coupling) from 0, where (s − T) of the non-normal block is
+// singular to the working precision and no residue survives; dropped, the eigenvalues move by less than the
+// coupling.
+constexpr double kRoundOffCoupling = 1e-4;
 
 struct Workspace {
   const PoleExpansion& e;
@@ -193,6 +196,29 @@ RationalRoots coupled_roots(const PoleExpansion& e, const RationalRootOptions& o
     if (!(absolute <= worst_absolute)) worst = k, worst_absolute = absolute;
     result.largest_correction = std::max(result.largest_correction, correction[k]);
     result.roots.push_back({z[k], -1, absolute});
+  }
+  result.reduced.constant = e.constant;
+  result.reduced.poles.resize(static_cast<Index>(w.live_poles.size()));
+  result.reduced.observed.resize(nc, result.reduced.poles.size());
+  result.reduced.driven.resize(nc, result.reduced.poles.size());
+  for (size_t i = 0; i < w.live_poles.size(); ++i) {
+    const Index p = w.live_poles[i], at = static_cast<Index>(i);
+    result.reduced.poles(at) = e.poles(p);
+    result.reduced.observed.col(at) = e.observed.col(p);
+    result.reduced.driven.col(at) = e.driven.col(p);
+  }
+  for (const Index g : w.live_blocks) result.reduced.blocks.push_back(e.blocks[g]);
+  // A root that ended on a live pole (to the deflation's 4 ε ρ) belongs to a pole the contacts hardly move:
+  // F⁻¹ has no pole there, F itself is infinite; it is the pole's own eigenvalue (6.150).
+  std::vector<bool> taken(e.poles.size(), false);
+  for (CoupledRoot& r : result.roots) {
+    if (r.deflated_pole != -1) continue;
+    for (const Index p : w.live_poles)
+      if (!taken[p] && !(std::abs(r.value - e.poles(p)) > tiny)) {
+        r = {e.poles(p), p, 0.0};
+        taken[p] = true;
+        break;
+      }
   }
   if (!(worst_absolute <= kAcceptedCorrection * rho))
     throw NumericalError(log::cat("coupled eigenvalues: the Aberth iteration did not converge in ",

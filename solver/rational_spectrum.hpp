@@ -30,8 +30,8 @@ struct PoleExpansion {
     Eigen::MatrixXcd observed;  // A_g (nc × nb)
     Eigen::MatrixXcd driven;    // B_g (nb × nc)
     // ‖A_g‖ and ‖B_g‖ as large as the block's outputs and loads could make them (‖Q‖‖Y Z‖, ‖W 𝔹‖‖P‖): a
-    // block whose A_g or B_g is below 1e-9 of it is seen or driven by the contacts only through the
-    // round-off of its shapes, and is deflated (6.150); 0: no such scale.
+    // block whose A_g or B_g is below 1e-4 of it is seen or driven by the contacts only through the error of
+    // its shapes, and is deflated (6.150); 0: no such scale.
     double observed_scale = 0.0, driven_scale = 0.0;
   };
   std::vector<Block> blocks;
@@ -60,6 +60,9 @@ struct RationalRoots {
   std::vector<CoupledRoot> roots;  // N of them, conjugates included
   int sweeps = 0;
   double largest_correction = 0.0;  // max over roots of last_correction / (|s| + 1e-9 ρ)
+  // F without the deflated poles and blocks: the function whose roots the non-deflated ones are, to take
+  // null vectors and residues of (at a root on a deflated pole F itself is infinite).
+  PoleExpansion reduced;
   nlohmann::json diagnostics() const;
 };
 
@@ -67,8 +70,8 @@ struct RationalRoots {
 // a root of multiplicity two); below the tolerance but above 1e-8 the roots are kept and reported.
 RationalRoots coupled_roots(const PoleExpansion& expansion, const RationalRootOptions& options = {});
 
-// Right and left null vectors z, w of F(s) at a root (F z = 0, wᵀ F = 0, unit 2-norm; the smallest singular
-// pair) and the residue of F⁻¹ there, z wᵀ / (wᵀ F'(s) z) (6.152).
+// Right and left null vectors z, w of F(s) at a root (F: the RationalRoots' reduced expansion) (F z = 0, wᵀ F
+// = 0, unit 2-norm; the smallest singular pair) and the residue of F⁻¹ there, z wᵀ / (wᵀ F'(s) z) (6.152).
 struct RootVectors {
   Eigen::VectorXcd right, left;
   Eigen::MatrixXcd residue;

@@ -315,6 +315,7 @@ void run_response(StageTool& tool, const Options& o) {
   const solver::RationalRoots roots = l.model->eigenvalues();
   tool.step("stepping the analytic response");
   const solver::LinearResponse response = solver::analytic_response(*l.model, roots, roughness, grid);
+  if (!response.normal_force.allFinite()) throw NumericalError("the analytic response is not finite");
   if (!(response.partial_fraction_error <= 1e-6))
     throw NumericalError(log::cat("the coupled roots' partial fractions miss F⁻¹ by ",
                                   response.partial_fraction_error,
