@@ -8,6 +8,7 @@
 #include "common/error.hpp"
 #include "common/log.hpp"
 #include "contact/kalker_linear.hpp"
+#include "contact/linearised_contact.hpp"
 
 namespace railmodal::solver {
 
@@ -91,11 +92,20 @@ WheelsetTrackModel::SideRows WheelsetTrackModel::rows(Side side) const {
           b.load_offset(rail)};
 }
 
+namespace {
+// The contact law's force on the rail and its Jacobians at one evaluation.
+struct LawEvaluation {
+  Eigen::Vector3d rail_force;
+  Eigen::Matrix3d displacement_jacobian, velocity_jacobian;  // ∂F_rail/∂Δu, ∂F_rail/∂Δv
+};
+}  // namespace
+
 // One contact: its law, its roughness, where its rows are, and the last solve's kinematics.
 struct WheelRailContacts::Side {
   contact::QuasiStaticContact contact;
   std::optional<contact::WheelRailContactLaw> steady;
   std::optional<contact::NonSteadyWheelRailContact> nonsteady;
+  std::optional<contact::LinearisedContact> linearised;
   RailRoughness roughness;
   WheelsetTrackModel::SideRows rows;
   Eigen::Vector3d mean_force = Eigen::Vector3d::Zero();  // F̄ on the rail (eq. 6.132)
@@ -103,9 +113,7 @@ struct WheelRailContacts::Side {
                   relative_velocity = Eigen::Vector3d::Zero();
   double roughness_now = 0.0;
 
-  contact::ContactResponse evaluate(const Eigen::Vector3d& du, const Eigen::Vector3d& dv, double r) const {
-    return steady ? steady->evaluate(du, dv, r) : nonsteady->evaluate(du, dv, r);
-  }
+  LawEvaluation evaluate(const Eigen::Vector3d& du, const Eigen::Vector3d& dv, double r) const;
 };
 
 namespace {
@@ -142,11 +150,36 @@ Eigen::Matrix3d displacement_jacobian(const contact::ContactResponse& r, const c
 
 }  // namespace
 
+// The linearised law (6.138): F̄ + k (n·Δu − r) d, its Jacobian k d nᵀ exact, no velocity dependence; the
+// Hertz law (6.111–6.121) with the Jacobians of the contact solve (6.122, 6.123, 6.135).
+LawEvaluation WheelRailContacts::Side::evaluate(const Eigen::Vector3d& du, const Eigen::Vector3d& dv,
+                                                double r) const {
+  if (linearised)
+    return {mean_force + linearised->rail_force_deviation(du, r),
+            linearised->stiffness * linearised->force_direction * linearised->normal.transpose(),
+            Eigen::Matrix3d::Zero()};
+  const contact::ContactResponse response =
+      steady ? steady->evaluate(du, dv, r) : nonsteady->evaluate(du, dv, r);
+  return {response.rail_force, displacement_jacobian(response, contact.frame, steady.has_value()),
+          response.rail_velocity_jacobian};
+}
+
 WheelRailContacts::WheelRailContacts(const WheelsetTrackModel& model,
                                      const contact::WheelsetQuasiStaticState& state,
                                      const WheelsetTrackSettings& settings, RailRoughness left,
                                      RailRoughness right, double step)
     : speed_(settings.speed), step_(step) {
+  const bool linearised = settings.law == ContactLaw::linearised;
+  if (settings.creep == CreepModel::exact_nonsteady && linearised)
+    throw InputError(
+        "contact: creep 'exact' (the non-steady theory) has no use under the linearised law, whose creep "
+        "force "
+        "is μ times the normal force's deviation (eq. 6.138): choose fastsim or linear (they set F̄ alone)");
+  if (settings.attack_angle != 0.0 && !linearised)
+    throw InputError(
+        "contact: attack_angle is the linearised law's (the Hertz law's quasi-static state has no "
+        "yaw), got " +
+        std::to_string(settings.attack_angle) + " rad under the Hertz law");
   if (settings.creep == CreepModel::exact_nonsteady && !(step > 0.0))
     throw InputError(
         "contact: the exact non-steady theory needs a fixed-step scheme (its state advances per step)");
@@ -165,6 +198,12 @@ WheelRailContacts::WheelRailContacts(const WheelsetTrackModel& model,
                            steady_model(settings.creep));
     }
     side->mean_force = side->evaluate(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0).rail_force;
+    if (linearised) {  // F̄ stays the steady law's (6.132); the deviations are the linear law's
+      side->linearised = contact::linearised_contact(
+          side->contact,
+          {.friction_coefficient = settings.friction_coefficient, .attack_angle = settings.attack_angle});
+      side->steady.reset();
+    }
     sides_[s] = std::move(side);
   }
 }
@@ -203,6 +242,7 @@ void WheelRailContacts::solve(double t, const VectorXd& free_outputs, const Matr
   av -= jv * mean;
   // Newton on F − law(Δu(F), Δv(F)) = 0: quadratic for the normal part; the creep part's Jacobian is an
   // estimate (the linear theory's bound in Δv, F_t ∝ F₃ in Δu; eq. 6.135), so that part contracts linearly.
+  // Under the linearised law the residual is affine and its Jacobian exact: one step, a second confirms it.
   // Converged when no component changes by more than 1e-10 of the mean normal force (round-off of F̄ ~ 1e-11
   // of it).
   const double tolerance = 1e-10 * (sides_[0]->contact.normal_force + sides_[1]->contact.normal_force);
@@ -214,13 +254,11 @@ void WheelRailContacts::solve(double t, const VectorXd& free_outputs, const Matr
       Side& side = *sides_[s];
       side.relative_displacement = au.segment<3>(3 * s) + jd.middleRows<3>(3 * s) * f;
       side.relative_velocity = av.segment<3>(3 * s) + jv.middleRows<3>(3 * s) * f;
-      const contact::ContactResponse response =
+      const LawEvaluation law =
           side.evaluate(side.relative_displacement, side.relative_velocity, side.roughness_now);
-      residual.segment<3>(3 * s) = f.segment<3>(3 * s) - response.rail_force;
-      jacobian.middleRows<3>(3 * s) -=
-          displacement_jacobian(response, side.contact.frame, side.steady.has_value()) *
-              jd.middleRows<3>(3 * s) +
-          response.rail_velocity_jacobian * jv.middleRows<3>(3 * s);
+      residual.segment<3>(3 * s) = f.segment<3>(3 * s) - law.rail_force;
+      jacobian.middleRows<3>(3 * s) -= law.displacement_jacobian * jd.middleRows<3>(3 * s) +
+                                       law.velocity_jacobian * jv.middleRows<3>(3 * s);
     }
     ++newton_iterations_;
     const Vector6d correction = jacobian.partialPivLu().solve(residual);

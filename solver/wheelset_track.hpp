@@ -2,9 +2,11 @@
 // wheelset and the two moving-element rails (one rail mode base used twice, the right rail its mirror image),
 // each a modal body of its own, coupled only through the two wheel/rail contact forces of the contact
 // library (contact/wheel_rail_contact.hpp: incremental Hertz normal force, creep forces on the current
-// Hertz ellipse). Every body moves about the quasi-static state (the constant loads — axle load, the
-// suspension's seat load, gravity, the centrifugal load V² f_c — are balanced there, and the bodies are
-// linear), so each starts from rest and is loaded by the contact forces' deviation F − F̄.
+// Hertz ellipse), or through the contact law linearised about the quasi-static state (contact/
+// linearised_contact.hpp, eq. 6.138), which makes the whole model linear. Every body moves about the
+// quasi-static state (the constant loads — axle load, the suspension's seat load, gravity, the centrifugal
+// load V² f_c — are balanced there, and the bodies are linear), so each starts from rest and is loaded by the
+// contact forces' deviation F − F̄.
 //
 // Frames: the model frame of the contact library (x along the track, y to the left, z up). The wheelset's
 // FE frame is it (contact DOFs: x, y, z of the node at y < 0, the right wheel, then of the node at y > 0);
@@ -32,10 +34,22 @@ enum class CreepModel {
   exact_nonsteady,  // Kalker's exact non-steady theory on a 20 × 20 grid, its state advanced once per step
 };
 
+// The contact law (docs/formulation.md §6.7).
+enum class ContactLaw {
+  hertz,  // incremental Hertz normal force and the creep model's forces (eqs. 6.111–6.121, the default)
+  linearised,  // the law linearised about the quasi-static state (6.138): F = F̄ + k (n·Δu − r) d
+};
+
 struct WheelsetTrackSettings {
   double speed = 0.0;                 // V (m/s), > 0
   double friction_coefficient = 0.0;  // μ (DATA.md §1: 0.40)
+  // Under the linearised law the creep model only gives the quasi-static force F̄ (6.132), a constant no body
+  // sees; the exact non-steady theory is refused with it.
   CreepModel creep = CreepModel::fastsim;
+  ContactLaw law = ContactLaw::hertz;
+  // ψ (rad): the wheelset's yaw against the track (anticlockwise seen from above), the linearised law's
+  // direction of the saturated creep force (6.141); the Hertz law's quasi-static state has no yaw.
+  double attack_angle = 0.0;
 };
 
 // One modal body as the modal stage stores it: the first m modes and, optionally, their static correction
@@ -79,11 +93,16 @@ using RailRoughness = std::function<double(double rolled_distance)>;
 // The two contacts as the coupled integrators' load (eq. 6.134): at each time, the forces F_left, F_right
 // on the rails that satisfy the contact law with the outputs y = y_free + D f the scheme gives, solved by
 // Newton's method on the six force components (the normal part's Jacobian exact, the creep part's the
-// linear theory's bound, eq. 6.135). The loads the bodies see are the deviations from F̄ (eq. 6.133).
+// linear theory's bound, eq. 6.135; under the linearised law the Jacobian is exact, so one Newton step
+// solves it and a second evaluation confirms it). The loads the bodies see are the deviations from F̄
+// (eq. 6.133).
 class WheelRailContacts final : public StepLoad {
  public:
   // `step`: the fixed step of the run (the non-steady theory rolls V h per step); 0 for an adaptive scheme
-  // (InputError with the exact non-steady theory, whose state cannot follow rejected steps).
+  // (InputError with the exact non-steady theory, whose state cannot follow rejected steps). InputError
+  // naming the field for the exact non-steady theory or an attack angle under a law that has no use for it
+  // (the non-steady theory under the linearised law, ψ ≠ 0 under the Hertz law), and for the linearised
+  // law's own bad settings (contact/linearised_contact.hpp).
   WheelRailContacts(const WheelsetTrackModel& model, const contact::WheelsetQuasiStaticState& state,
                     const WheelsetTrackSettings& settings, RailRoughness left, RailRoughness right,
                     double step);

@@ -29,8 +29,8 @@ const std::vector<toml_keys::Key>& scenario_keys() {
       {"rail", {"modes", "static", "mode_count"}},
       {"roughness", {"left", "right"}},
       {"contact",
-       {"wheel_profile", "rail_profile", "friction", "creep", "hertz_radii", "lateral_displacement",
-        "rail_load"}},
+       {"wheel_profile", "rail_profile", "friction", "creep", "law", "attack_angle", "hertz_radii",
+        "lateral_displacement", "rail_load"}},
       {"time", {"end", "step", "output_interval"}},
   };
   return keys;
@@ -88,6 +88,15 @@ WheelsetTrackScenario read_wheelset_track_scenario(const std::filesystem::path& 
                                 {"linear", CreepModel::linear},
                                 {"exact", CreepModel::exact_nonsteady}},
                                CreepModel::fastsim);
+  s.law = choice<ContactLaw>(contact, "law", file,
+                             {{"hertz", ContactLaw::hertz}, {"linearised", ContactLaw::linearised}},
+                             ContactLaw::hertz);
+  if (const auto psi = optional_number(contact, "contact", "attack_angle", file)) {
+    if (s.law != ContactLaw::linearised)
+      throw InputError(file +
+                       ": field 'contact.attack_angle' is the linearised law's: give law = \"linearised\"");
+    s.attack_angle = *psi;  // its range: contact/linearised_contact.hpp
+  }
   s.hertz_radii = choice<contact::HertzRadiiSource>(
       contact, "hertz_radii", file,
       {{"geometry", contact::HertzRadiiSource::geometry}, {"nominal", contact::HertzRadiiSource::nominal}},
@@ -121,6 +130,8 @@ nlohmann::json to_json(const WheelsetTrackScenario& s) {
         {"rail_profile", s.rail_profile.string()},
         {"friction", s.friction_coefficient},
         {"creep", creep},
+        {"law", s.law == ContactLaw::hertz ? "hertz" : "linearised"},
+        {"attack_angle", s.attack_angle},
         {"hertz_radii", s.hertz_radii == contact::HertzRadiiSource::geometry ? "geometry" : "nominal"},
         {"lateral_displacement", s.lateral_displacement},
         {"rail_load", s.rail_load}}},

@@ -24,6 +24,8 @@ struct WheelsetTrackScenario {
   std::filesystem::path wheel_profile, rail_profile;      // the contact geometry's profiles
   double friction_coefficient = 0.4;                      // μ (DATA.md §1)
   CreepModel creep = CreepModel::fastsim;
+  ContactLaw law = ContactLaw::hertz;
+  double attack_angle = 0.0;  // ψ (rad), the linearised law's only (6.141)
   contact::HertzRadiiSource hertz_radii = contact::HertzRadiiSource::geometry;
   double lateral_displacement = 0.0;  // y of the wheelset (m)
   double rail_load = 0.0;             // W on the rails (N); the file's default: twice RigidWheel's preload

@@ -10,7 +10,8 @@
 //   wheelset on its rails (the rigid contact geometry of the two profiles, the quasi-static state of the
 //   axle load: contact points, frames, mean normal forces, Hertz patches, steady creepages), and integrates
 //   the three modal bodies coupled by the two contacts over the rails' roughness (incremental Hertz normal
-//   force, FASTSIM, the linear theory or the exact non-steady theory for the creep forces) with the
+//   force, FASTSIM, the linear theory or the exact non-steady theory for the creep forces; or the contact
+//   law linearised about the quasi-static state, with an attack angle for its creep force) with the
 //   decoupled exponential scheme (FOH or ZOH), Newmark or Dormand-Prince. Writes per side the contact forces
 //   (normal, longitudinal, lateral), the wheel's and the rail's contact-point displacements and the run's
 //   statistics (railmodal.coupled_result, docs/artifacts.md).
@@ -70,10 +71,15 @@ int main(int argc, char** argv) {
     inputs.insert(inputs.end(), {scenario.wheel_profile, scenario.rail_profile, scenario.left_roughness,
                                  scenario.right_roughness});
     const solver::WheelsetTrackModel model(wheelset, rail, state, scenario.speed);
-    solver::WheelRailContacts contacts(
-        model, state, {scenario.speed, scenario.friction_coefficient, scenario.creep},
-        solver::read_rail_roughness(scenario.left_roughness),
-        solver::read_rail_roughness(scenario.right_roughness), adaptive ? 0.0 : grid.step);
+    solver::WheelRailContacts contacts(model, state,
+                                       {.speed = scenario.speed,
+                                        .friction_coefficient = scenario.friction_coefficient,
+                                        .creep = scenario.creep,
+                                        .law = scenario.law,
+                                        .attack_angle = scenario.attack_angle},
+                                       solver::read_rail_roughness(scenario.left_roughness),
+                                       solver::read_rail_roughness(scenario.right_roughness),
+                                       adaptive ? 0.0 : grid.step);
 
     // 3. Integrate from the quasi-static state.
     tool.step("integrating with the " + scheme + " scheme");

@@ -35,3 +35,5 @@ add_executable(bench_placed_mode_shapes bench_placed_mode_shapes.cpp)
 target_link_libraries(bench_placed_mode_shapes PRIVATE railmodal_solver railmodal_modal)
 target_compile_definitions(bench_placed_mode_shapes PRIVATE RAILMODAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_placed_mode_shapes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# The coupled model under the linearised contact law against its assembled linear system; energy and spin.
+railmodal_add_test(wheelset_track_linear_test SOURCES wheelset_track_linear_test.cpp LIBS railmodal_solver railmodal_modal)

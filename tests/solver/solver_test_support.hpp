@@ -70,6 +70,11 @@ inline double max_relative_error(const IntegrationResult& r, Eigen::Index row,
   return error / scale;
 }
 
+// max |a − reference| / max |reference| over every entry (series of several rows compared at once).
+inline double relative_max(const MatrixXd& a, const MatrixXd& reference) {
+  return (a - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff();
+}
+
 inline VectorXd output_series(const IntegrationResult& r, Eigen::Index row) {
   return r.outputs.row(row).transpose();
 }

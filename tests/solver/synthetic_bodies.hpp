@@ -63,7 +63,8 @@ inline modal::StaticCorrection correction(Eigen::Index modes, Eigen::Index dofs,
 
 // Rigid-body shapes of a 1375 kg wheelset at its contact points (right wheel x, y, z, then the left's): the
 // spin (rigid), bounce, lateral, roll; and a mode of the left wheel, so that a left/right mix-up shows.
-inline ModalBodyData wheelset() {
+// `damping_ratio`: ζ of the non-rigid modes (0: undamped, for energy checks).
+inline ModalBodyData wheelset(double damping_ratio = 0.2) {
   const double mass = 1375.0, polar = 108.0, diametral = 603.0, r0 = 0.46, half = 0.75;
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(6, 5);
   rows(0, 0) = rows(3, 0) = r0 / std::sqrt(polar);  // spin: the bottom points move along x
@@ -73,20 +74,20 @@ inline ModalBodyData wheelset() {
   rows(5, 3) = half / std::sqrt(diametral);
   rows(5, 4) = 0.08;  // a mode of the left wheel alone (1/√kg): the wheelset is not symmetric
   ModalBodyData body{
-      modal_model((Eigen::VectorXd(5) << 0.0, 300.0, 350.0, 400.0, 900.0).finished(), 0.2, rows),
+      modal_model((Eigen::VectorXd(5) << 0.0, 300.0, 350.0, 400.0, 900.0).finished(), damping_ratio, rows),
       correction(5, 6, 5e-11)};
   body.model.rigid(0) = 1;
   body.model.zeta(0) = 0.0;
   return body;
 }
 
-// A rail of three modes at the contact node (x, y, z of its profile frame).
-inline ModalBodyData rail() {
+// A rail of three modes at the contact node (x, y, z of its profile frame), damping ratio ζ.
+inline ModalBodyData rail(double damping_ratio = 0.2) {
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(3, 3);
   rows(0, 2) = 0.05;
   rows(1, 1) = 0.06;
   rows(2, 0) = 0.07;
-  return {modal_model(Eigen::Vector3d(600.0, 700.0, 1000.0), 0.2, rows), correction(3, 3, 8e-11)};
+  return {modal_model(Eigen::Vector3d(600.0, 700.0, 1000.0), damping_ratio, rows), correction(3, 3, 8e-11)};
 }
 
 }  // namespace railmodal::solver::synthetic

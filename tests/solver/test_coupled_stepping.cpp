@@ -108,9 +108,7 @@ MatrixXd coupled_displacements(const CoupledResult& r) {
   return stacked_rows(r.outputs.middleRows(0, 2), r.outputs.middleRows(4, 2));
 }
 
-double relative_max(const MatrixXd& a, const MatrixXd& reference) {
-  return (a - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff();
-}
+using test::relative_max;
 
 class SpringCoupling : public ::testing::TestWithParam<bool> {  // with static corrections or not
  protected:

@@ -1,9 +1,10 @@
 // railmodal-wheelset-track run as a user runs it (docs/usage.md, "Coupled wheelset/track runs"): the
 // synthetic bodies of synthetic_bodies.hpp written as modes artifacts, two roughness artifacts from
 // railmodal-roughness, a scenario file. The tool's contact forces equal the library's run on the same
-// bodies and roughness (the plumbing: files, the roughness from its start value, the layout of the result);
-// a misspelt key, the exact non-steady theory under the adaptive scheme and a missing file are refused with
-// a message naming them and no artifact.
+// bodies and roughness (the plumbing: files, the roughness from its start value, the layout of the result),
+// under the Hertz law and the linearised one; a misspelt key, an unknown law, an attack angle under the Hertz
+// law, the exact non-steady theory under the adaptive scheme or the linearised law are refused with a
+// message naming them and no artifact.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -91,13 +92,10 @@ class WheelsetTrackTool : public ::testing::Test {
   }
 };
 
-TEST_F(WheelsetTrackTool, ContactForcesAreTheLibrarysOnTheSameBodiesAndRoughness) {
-  const auto tool_run = run(scenario("run.toml", "fastsim"), "", "run.coupled.h5");
-  ASSERT_EQ(tool_run.status, 0) << tool_run.errors;
-  const io::ArtifactReader reader(at("run.coupled.h5"), "railmodal.coupled_result", 1, 1);
-  const Eigen::MatrixXd left = reader.read_matrix("left/contact_forces");
-
-  // The library, without correction (the scenario names no static files), on the same roughness.
+// The largest difference between the tool's left contact forces (contact frame, samples × 3) and those of the
+// library's run with `settings` on the same bodies, without correction (the scenario names no static files),
+// and the same roughness.
+double difference_from_library(const Eigen::MatrixXd& left, const WheelsetTrackSettings& settings) {
   ModalBodyData w = wheelset(), r = rail();
   w.correction.reset();
   r.correction.reset();
@@ -106,25 +104,49 @@ TEST_F(WheelsetTrackTool, ContactForcesAreTheLibrarysOnTheSameBodiesAndRoughness
     const UniformSeries series = read_sampled_roughness(file);
     return [series](double x) { return series.at(x) - series.at(0.0); };
   };
-  WheelRailContacts contacts(model, centred_state(), {kSpeed, 0.4, CreepModel::fastsim},
-                             from_start(at("left.roughness.h5")), from_start(at("right.roughness.h5")),
-                             kStep);
+  WheelRailContacts contacts(model, centred_state(), settings, from_start(at("left.roughness.h5")),
+                             from_start(at("right.roughness.h5")), kStep);
   const CoupledResult result = integrate_coupled_decoupled(
       model.bodies(), contacts, {.t_end = kDuration, .step = kStep, .output_interval = kStep},
       DecoupledOptions{});
   const auto rows = model.rows(contact::Side::left);
-  ASSERT_EQ(left.rows(), result.time.size());
+  EXPECT_EQ(left.rows(), result.time.size());
   double worst = 0.0;
-  for (Eigen::Index i = 0; i < left.rows(); ++i) {
+  for (Eigen::Index i = 0; i < std::min(left.rows(), result.time.size()); ++i) {
     const Eigen::Vector3d rail_force =
         contacts.quasi_static_force(contact::Side::left) + result.forces.col(i).segment<3>(rows.rail_load);
     worst = std::max(worst, (contact_frame_forces(centred_state().left, rail_force) - left.row(i).transpose())
                                 .cwiseAbs()
                                 .maxCoeff());
   }
-  EXPECT_LE(worst, 1e-9 * centred_state().left.normal_force);  // the same computation: round-off only
+  return worst;
+}
+
+TEST_F(WheelsetTrackTool, ContactForcesAreTheLibrarysOnTheSameBodiesAndRoughness) {
+  const auto tool_run = run(scenario("run.toml", "fastsim"), "", "run.coupled.h5");
+  ASSERT_EQ(tool_run.status, 0) << tool_run.errors;
+  const io::ArtifactReader reader(at("run.coupled.h5"), "railmodal.coupled_result", 1, 1);
+  const Eigen::MatrixXd left = reader.read_matrix("left/contact_forces");
+  // The same computation: round-off only.
+  EXPECT_LE(difference_from_library(left, {kSpeed, 0.4, CreepModel::fastsim}),
+            1e-9 * centred_state().left.normal_force);
   // The roughness excites the contact: the force moves (by ~kN at the ISO 3095 limit).
   EXPECT_GT(left.col(0).maxCoeff() - left.col(0).minCoeff(), 100.0);
+}
+
+// The linearised law (formulation 6.138) through the scenario's law and attack_angle keys.
+TEST_F(WheelsetTrackTool, LinearisedLawIsTheLibrarys) {
+  const auto tool_run = run(scenario("linear.toml", "fastsim", "law = \"linearised\"\nattack_angle = 5e-3\n"),
+                            "", "linear.coupled.h5");
+  ASSERT_EQ(tool_run.status, 0) << tool_run.errors;
+  const io::ArtifactReader reader(at("linear.coupled.h5"), "railmodal.coupled_result", 1, 1);
+  const Eigen::MatrixXd left = reader.read_matrix("left/contact_forces");
+  const WheelsetTrackSettings linear{
+      .speed = kSpeed, .friction_coefficient = 0.4, .law = ContactLaw::linearised, .attack_angle = 5e-3};
+  EXPECT_LE(difference_from_library(left, linear), 1e-9 * centred_state().left.normal_force);
+  // Its creep force is μ times the normal force's deviation, along t₂ (the attack angle's slip): F₂ moves.
+  EXPECT_GT(left.col(2).maxCoeff() - left.col(2).minCoeff(),
+            0.3 * (left.col(0).maxCoeff() - left.col(0).minCoeff()));
 }
 
 TEST_F(WheelsetTrackTool, BadScenariosAreRefusedWithoutAnArtifact) {
@@ -139,7 +161,19 @@ TEST_F(WheelsetTrackTool, BadScenariosAreRefusedWithoutAnArtifact) {
   r = run(scenario("creep.toml", "fast"), "", "creep.coupled.h5");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.errors.find("'contact.creep' must be one of"), std::string::npos) << r.errors;
-  for (const char* name : {"typo.coupled.h5", "exact.coupled.h5", "creep.coupled.h5"})
+  r = run(scenario("law.toml", "fastsim", "law = \"linear\"\n"), "", "law.coupled.h5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.errors.find("'contact.law' must be one of \"hertz\", \"linearised\""), std::string::npos)
+      << r.errors;
+  r = run(scenario("yaw.toml", "fastsim", "attack_angle = 5e-3\n"), "", "yaw.coupled.h5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.errors.find("'contact.attack_angle' is the linearised law's"), std::string::npos) << r.errors;
+  r = run(scenario("linear-exact.toml", "exact", "law = \"linearised\"\nattack_angle = 5e-3\n"), "",
+          "linear-exact.coupled.h5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.errors.find("creep 'exact'"), std::string::npos) << r.errors;
+  for (const char* name : {"typo.coupled.h5", "exact.coupled.h5", "creep.coupled.h5", "law.coupled.h5",
+                           "yaw.coupled.h5", "linear-exact.coupled.h5"})
     EXPECT_FALSE(fs::exists(at(name))) << name;
 }
 
