@@ -1,8 +1,10 @@
 """Opening railmodal artifacts from the pipeline scripts (docs/artifacts.md): one place that refuses a missing
-or unreadable file and one of another schema, naming the file, with a non-zero exit."""
+or unreadable file and one of another schema, naming the file, with a non-zero exit; and reading their sparse
+matrices."""
 import os
 
 import h5py
+import scipy.sparse as sparse
 
 
 def open_artifact(path, schema):
@@ -17,3 +19,12 @@ def open_artifact(path, schema):
         f.close()
         raise SystemExit(f"{path}: not a {schema} artifact")
     return f
+
+
+def read_sparse(f, name):
+    """The sparse matrix stored as the CSC group `name` of the open artifact `f` (docs/artifacts.md)."""
+    try:
+        g = f[name]
+        return sparse.csc_matrix((g["data"][()], g["indices"][()], g["indptr"][()]), shape=tuple(g["shape"][()]))
+    except KeyError as error:
+        raise SystemExit(f"{f.filename}: no sparse matrix {name} ({error})")

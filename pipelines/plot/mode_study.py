@@ -77,8 +77,15 @@ def time_series_panels(path, title, top_ylabel, bottom_ylabel, xlabel, draw):
     save_figure(fig, path)
 
 
-def save_figure(fig, path):
+def save_figure(fig, path, close=True):
     root, extension = os.path.splitext(path)
     fig.savefig(root + ".tmp" + extension, dpi=120)
-    plt.close(fig)
+    if close:
+        plt.close(fig)
     os.replace(root + ".tmp" + extension, path)
+
+
+def save_png_and_pdf(fig, root):
+    """The figure as root.png and root.pdf, then closed."""
+    save_figure(fig, root + ".pdf", close=False)
+    save_figure(fig, root + ".png")

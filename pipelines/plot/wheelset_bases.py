@@ -15,10 +15,9 @@ import math
 import os
 
 import numpy as np
-import scipy.sparse as sparse
 import scipy.sparse.linalg as sparse_linalg
 
-from artifacts import open_artifact
+from artifacts import open_artifact, read_sparse
 
 FREQUENCIES_HZ = [20, 50, 150, 200, 300, 500, 700, 1000, 1200, 1400]
 VERTICAL = 2  # the left contact node's z among the contact DOFs (x, y, z left, then right)
@@ -50,11 +49,8 @@ def modal_receptance(model, frequency_hz):
 
 def direct_receptances(fe_path, speed, frequencies):
     with open_artifact(fe_path, "railmodal.fe") as fe:
-        def matrix(name):
-            g = fe["matrices/" + name]
-            return sparse.csc_matrix((g["data"][()], g["indices"][()], g["indptr"][()]),
-                                     shape=tuple(g["shape"][()]))
-        m, k, g, a, kw, cw, kcw = (matrix(n) for n in ["M", "K", "G", "A", "Kw", "Cw", "Kcw"])
+        m, k, g, a, kw, cw, kcw = (read_sparse(fe, "matrices/" + n)
+                                   for n in ["M", "K", "G", "A", "Kw", "Cw", "Kcw"])
         dof = int(fe["dofs/contact"][()][VERTICAL])
     stiffness, damping = k + kw - speed ** 2 * a + speed * kcw, cw - 2 * speed * g
     load = np.zeros(m.shape[0], complex)

@@ -30,7 +30,7 @@ def read_coupled(path):
     one."""
     try:
         with open_artifact(path, "railmodal.coupled_result") as f:
-            run = {key: f.attrs[key] for key in ["setup_seconds", "stepping_seconds", "steps",
+            run = {key: f.attrs[key] for key in ["scheme", "setup_seconds", "stepping_seconds", "steps",
                                                  "contact_newton_iterations", "wheelset_modes", "rail_modes"]}
             run["time"] = f["time"][()]
             for side in SIDES:
@@ -41,6 +41,13 @@ def read_coupled(path):
     except KeyError as error:
         raise SystemExit(f"{path}: not a readable railmodal.coupled_result artifact ({error})")
     return run
+
+
+def amplitude_spectrum(signal, dt):
+    """(frequencies, amplitudes) of the FFT amplitude spectrum 2|X_k|/N of the signal less its mean, from
+    the first non-zero frequency (the mean, e.g. the quasi-static force, is removed)."""
+    amplitude = 2 * np.abs(np.fft.rfft(signal - signal.mean())) / signal.size
+    return np.fft.rfftfreq(signal.size, dt)[1:], amplitude[1:]
 
 
 def side_summary(side):
@@ -92,10 +99,8 @@ def main():
     fig, ax = plt.subplots(figsize=(8, 4))
     dt = time[1] - time[0]
     for side in SIDES:
-        f = runs["foh"][side]["forces"][:, 0]
-        amplitude = 2 * np.abs(np.fft.rfft(f - f.mean())) / f.size
-        # From the first non-zero frequency: the mean is the quasi-static force, removed.
-        ax.semilogy(np.fft.rfftfreq(f.size, dt)[1:], amplitude[1:], lw=0.6, label=f"{side} (decoupled FOH)")
+        ax.semilogy(*amplitude_spectrum(runs["foh"][side]["forces"][:, 0], dt), lw=0.6,
+                    label=f"{side} (decoupled FOH)")
     ax.set_xlim(0, 5000)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("normal force amplitude (N)")
