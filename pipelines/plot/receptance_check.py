@@ -41,6 +41,10 @@ WHEELSET_NAMES = ["wheelset.left.zz", "wheelset.left.yy", "wheelset.left.yz", "w
 TRACK_NAMES = ["track.left.zz", "track.left.yy", "track.left.yz"]
 Y, Z = 1, 2  # components of a node's DOFs 3 p + i
 CHECK_LIMIT_HZ = 3000.0  # the issue's range of the 1 % check
+# The direct solves' residual ‖Z x − e‖ under a unit load: 8e-11 N on the quick rail, 2e-11 N on the wheelset
+# (round-off of the LU with UMFPACK's refinement); 1e-6 N would mean a wrong mirror map or a failed LU, and it
+# is still 1e-4 of the 1 % check.
+MAX_RESIDUAL = 1e-6
 
 
 def mirror_classes(mirror, sign, path):
@@ -119,6 +123,9 @@ class DirectModel:
             residual = (coefficients[0] * (self.stiffness @ x) + coefficients[1] * (self.mass @ x)
                         + coefficients[2] * (self.damping @ x) - load)
             self.max_residual = max(self.max_residual, float(np.linalg.norm(residual)))
+            if not self.max_residual <= MAX_RESIDUAL:
+                raise SystemExit(f"{self.path}: the direct solve at {frequency_hz:g} Hz has the residual "
+                                 f"{self.max_residual:.1e} N under a unit load (at most {MAX_RESIDUAL:g})")
             h[:, j] = x[response_dofs]
         return h
 
