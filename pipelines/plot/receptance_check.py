@@ -166,9 +166,12 @@ def static_speed(directory, body):
 
 def chosen_frequencies(targets, grid):
     """The grid frequencies nearest to the targets, once each, ascending."""
-    if grid is None:
-        return sorted(set(float(round(f)) for f in targets))
-    return sorted(set(float(grid[np.argmin(np.abs(grid - f))]) for f in targets))
+    chosen = sorted(set(float(round(f)) if grid is None else float(grid[np.argmin(np.abs(grid - f))])
+                        for f in targets))
+    if not chosen[0] > 0:
+        # At 0 Hz the wheelset's operator is singular (its spin, a zero-frequency field).
+        raise SystemExit("receptance_check: the frequencies must be at least one grid step above 0 Hz")
+    return chosen
 
 
 def polar(h):
