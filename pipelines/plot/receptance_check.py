@@ -41,7 +41,7 @@ WHEELSET_NAMES = ["wheelset.left.zz", "wheelset.left.yy", "wheelset.left.yz", "w
 TRACK_NAMES = ["track.left.zz", "track.left.yy", "track.left.yz"]
 Y, Z = 1, 2  # components of a node's DOFs 3 p + i
 CHECK_LIMIT_HZ = 3000.0  # the issue's range of the 1 % check
-# The direct solves' residual ‖Z x − e‖ under a unit load: 8e-11 N on the quick rail, 2e-11 N on the wheelset
+# The direct solves' residual ‖Z x − e‖ under a unit load: at most 5.9e-9 N on the quick models, 20 Hz–3 kHz
 # (round-off of the LU with UMFPACK's refinement); 1e-6 N would mean a wrong mirror map or a failed LU, and it
 # is still 1e-4 of the 1 % check.
 MAX_RESIDUAL = 1e-6
