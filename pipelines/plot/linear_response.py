@@ -2,12 +2,14 @@
 """The study's fig. 9: the linearised model's analytic response against the non-linear integration
 (docs/usage.md, "The linearised model").
 
---linear is the railmodal.coupled_result artifact of `railmodal-linear response`, --nonlinear one of
-railmodal-wheelset-track on the same scenario and roughness (the same sample times). For each side the normal
-contact force's deviation from its quasi-static value, F₃ − N̄ (N̄ the artifact's mean_normal_force), of both
-runs overlaid (--last: the last milliseconds only), their difference, and their FFT amplitude spectra over
-the whole series to --frequency-max (default 5 kHz); written as <prefix>.png and <prefix>.pdf. Prints per side the relative rms difference ‖ΔF_lin − ΔF_nl‖₂/‖ΔF_nl‖₂ over
-the series (formulation §4's discrepancy, the non-linear run the reference) and the two dynamic rms values.
+LINEAR is the railmodal.linear_response artifact of `railmodal-linear response`, NONLINEAR the
+railmodal.coupled_result of railmodal-wheelset-track on the same scenario and roughness (the same sample
+times). For each side of the linear artifact (left, and right unless it has one contact only) the normal
+contact force's deviation from its quasi-static value, F₃ − N̄ (N̄ the artifacts' mean_normal_force), of both
+runs overlaid (--last: the last milliseconds only), their difference, and their FFT amplitude spectra over the
+whole series to --frequency-max (default 5 kHz); written as <prefix>.png and <prefix>.pdf. Prints per side the
+relative rms difference ‖ΔF_lin − ΔF_nl‖₂/‖ΔF_nl‖₂ over the series (formulation §4's discrepancy, the
+non-linear run the reference) and the two dynamic rms values.
 """
 import argparse
 
@@ -16,10 +18,25 @@ import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from artifacts import open_artifact  # noqa: E402
 from mode_study import discrepancy, save_png_and_pdf  # noqa: E402
 from wheelset_track_summary import SIDES, amplitude_spectrum, read_coupled  # noqa: E402
 
 NORMAL = 0  # contact_forces columns: F₃, F₁, F₂
+
+
+def read_linear_response(path):
+    """A railmodal.linear_response artifact (docs/artifacts.md) as read_coupled gives a coupled result: time,
+    scheme and per side its contact forces and N̄."""
+    try:
+        with open_artifact(path, "railmodal.linear_response") as f:
+            run = {"time": f["time"][()], "scheme": f.attrs["scheme"], "sides": [s for s in SIDES if s in f]}
+            for side in run["sides"]:
+                run[side] = {"forces": f[side + "/contact_forces"][()],
+                             "mean_normal_force": float(f[side].attrs["mean_normal_force"])}
+    except KeyError as error:
+        raise SystemExit(f"{path}: not a readable railmodal.linear_response artifact ({error})")
+    return run
 
 
 def normal_deviation(run, side):
@@ -36,8 +53,8 @@ def same_times(linear, nonlinear, args):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--linear", required=True, help="railmodal-linear response output (.coupled.h5)")
-    parser.add_argument("--nonlinear", required=True, help="railmodal-wheelset-track output (.coupled.h5)")
+    parser.add_argument("linear", help="railmodal-linear response output (.linear_response.h5)")
+    parser.add_argument("nonlinear", help="railmodal-wheelset-track output (.coupled.h5)")
     parser.add_argument("-o", "--output", required=True, help="prefix of the figure")
     parser.add_argument("--frequency-max", type=float, default=5000.0, help="Hz, the spectra's range (5000)")
     parser.add_argument("--last", type=float, help="ms: show only the last part of the time series")
@@ -46,7 +63,7 @@ def main():
         parser.error("--frequency-max must be > 0")
     if args.last is not None and not (args.last > 0):
         parser.error("--last must be > 0")
-    linear, nonlinear = read_coupled(args.linear), read_coupled(args.nonlinear)
+    linear, nonlinear = read_linear_response(args.linear), read_coupled(args.nonlinear)
     same_times(linear, nonlinear, args)
     time = nonlinear["time"]
     dt = time[1] - time[0]
@@ -54,9 +71,13 @@ def main():
     labels = {"linear": f"linearised ({linear['scheme']})",
               "nonlinear": f"non-linear ({nonlinear['scheme']})"}
 
-    fig, axes = plt.subplots(3, 2, figsize=(12.0, 8.4), gridspec_kw={"height_ratios": [2, 1, 2]})
+    sides = linear["sides"]
+    if not sides:
+        raise SystemExit(f"{args.linear}: no contact group (left, right)")
+    fig, axes = plt.subplots(3, len(sides), figsize=(6.0 * len(sides), 8.4), squeeze=False,
+                             gridspec_kw={"height_ratios": [2, 1, 2]})
     report = []
-    for column, side in enumerate(SIDES):
+    for column, side in enumerate(sides):
         f_lin, f_nl = normal_deviation(linear, side), normal_deviation(nonlinear, side)
         series, difference, spectra = axes[:, column]
         series.plot(1e3 * time[shown], 1e-3 * f_nl[shown], lw=0.8, color="C0", label=labels["nonlinear"])

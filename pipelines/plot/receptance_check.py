@@ -4,11 +4,13 @@
 
 --wheelset and --rail are the outputs of `make -C pipelines wheelset` and `make -C pipelines rail` (their
 wheelset.fe.h5, wheelset.static.h5, rail.fe.h5, rail.static.h5); --csv a table of `railmodal-linear receptance
---without-modal-damping --loss-factor η` on modes and corrections of those models (pass the same η). At the
-static corrections' speed V (the same for both bodies: the CSV's scenario has one) each FE model is solved
+--without-modal-damping --stiffness-damping β` on modes and corrections of those models (pass the same β). At
+the static corrections' speed V (the same for both bodies: the CSV's scenario has one) each FE model is solved
 directly, independent of its modes:
 
-    (K_eq(V) (1 + iη) − ω² M + iω C_eq(V)) x = e_c,   K_eq = K + Kw − V² A + V Kcw,   C_eq = Cw − 2V G
+    (K_eq(V) (1 + iη + iωβ) − ω² M + iω C_eq(V)) x = e_c,  K_eq = K + Kw − V² A + V Kcw,  C_eq = Cw − 2V G
+
+(β K_eq the stiffness-proportional damping the tool adds, eq. 6.159; η a hysteretic loss factor, default 0)
 
 (docs/artifacts.md, railmodal.fe; the rail's and the wheelset's artifacts hold the same seven matrices), for
 unit loads at the left contact node, y and z. The wheelset's FE frame is the model frame (x along the track,
@@ -102,10 +104,12 @@ class DirectModel:
             raise SystemExit(f"{self.path}: no nodes/xyz (version ≥ 3 needed to tell the left contact node)")
         return float(self.nodes[self.node_dof(node_index, 0) // 3, 1])
 
-    def responses(self, frequency_hz, loss_factor, load_dofs, response_dofs):
-        """H[i, j]: the displacement at response_dofs[i] under a unit load at load_dofs[j] (m/N)."""
+    def responses(self, frequency_hz, damping, load_dofs, response_dofs):
+        """H[i, j]: the displacement at response_dofs[i] under a unit load at load_dofs[j] (m/N); damping =
+        (η, β)."""
         w = 2 * math.pi * frequency_hz
-        coefficients = [1 + 1j * loss_factor, -w ** 2, 1j * w]
+        loss_factor, stiffness_damping = damping
+        coefficients = [1 + 1j * (loss_factor + w * stiffness_damping), -w ** 2, 1j * w]
         started = time.perf_counter()
         for t, pattern, lu in self.classes:
             lu.factorise(pattern.values(coefficients))
@@ -138,23 +142,23 @@ def rail_axes(inclination):
                      [0.0, math.sin(theta), math.cos(theta)]])
 
 
-def wheelset_receptances(model, frequency_hz, loss_factor):
+def wheelset_receptances(model, frequency_hz, damping):
     left = 1 if model.node_y(1) > 0 else 0  # the model frame's y points to the left
     if not model.node_y(left) > 0 > model.node_y(1 - left):
         raise SystemExit(f"{model.path}: the contact nodes are not on either side of y = 0")
     loads = [model.node_dof(left, Y), model.node_dof(left, Z)]
     responses = [model.node_dof(left, Y), model.node_dof(left, Z), model.node_dof(1 - left, Z)]
-    h = model.responses(frequency_hz, loss_factor, loads, responses)  # rows y, z, right z; columns y, z
+    h = model.responses(frequency_hz, damping, loads, responses)  # rows y, z, right z; columns y, z
     return {"wheelset.left.zz": h[1, 1], "wheelset.left.yy": h[0, 0], "wheelset.left.yz": h[0, 1],
             "wheelset.left_right.zz": h[2, 1]}
 
 
-def track_receptances(model, frequency_hz, loss_factor, axes):
+def track_receptances(model, frequency_hz, damping, axes):
     if model.contact.size != 3:
         raise SystemExit(f"{model.path}: {model.contact.size} contact DOFs, a rail has 3")
     dofs = [model.node_dof(0, Y), model.node_dof(0, Z)]
     rotation = axes[1:, 1:]  # (y, z) of the model frame from (y_r, z_r)
-    h = rotation @ model.responses(frequency_hz, loss_factor, dofs, dofs) @ rotation.T
+    h = rotation @ model.responses(frequency_hz, damping, dofs, dofs) @ rotation.T
     return {"track.left.zz": h[1, 1], "track.left.yy": h[0, 0], "track.left.yz": h[0, 1]}
 
 
@@ -183,7 +187,8 @@ def main():
     parser.add_argument("--wheelset", required=True, help="wheelset output directory (wheelset.fe.h5, .static.h5)")
     parser.add_argument("--rail", required=True, help="rail output directory (rail.fe.h5, rail.static.h5)")
     parser.add_argument("--csv", help="railmodal-linear receptance --without-modal-damping output")
-    parser.add_argument("--loss-factor", type=float, default=0.0, help="η, the CSV's --loss-factor (default 0)")
+    parser.add_argument("--stiffness-damping", type=float, default=0.0, help="β (s), the CSV's (default 0)")
+    parser.add_argument("--loss-factor", type=float, default=0.0, help="η, a hysteretic K_eq(1 + iη) (default 0)")
     parser.add_argument("--frequencies", type=float, nargs="+",
                         default=list(np.geomspace(20.0, 3000.0, 20)), help="Hz (default: 20 from 20 to 3000)")
     parser.add_argument("--tolerance", type=float, default=0.01, help="largest relative error (default 0.01)")
@@ -191,8 +196,9 @@ def main():
     parser.add_argument("--rail-inclination", type=float, default=1.0 / 40.0, help="tan of the cant (1/40)")
     parser.add_argument("--fe-output", help="write the direct receptances as a CSV of the tool's columns")
     args = parser.parse_args()
-    if not (args.loss_factor >= 0):
-        parser.error("--loss-factor must be ≥ 0")
+    if not (args.loss_factor >= 0 and args.stiffness_damping >= 0):
+        parser.error("--loss-factor and --stiffness-damping must be ≥ 0")
+    damping = (args.loss_factor, args.stiffness_damping)
     if not (args.tolerance > 0):
         parser.error("--tolerance must be > 0")
     if not all(f > 0 for f in args.frequencies):
@@ -208,15 +214,16 @@ def main():
     wheelset = DirectModel(os.path.join(args.wheelset, "wheelset.fe.h5"), speed)
     rail = DirectModel(os.path.join(args.rail, "rail.fe.h5"), speed)
     axes = rail_axes(args.rail_inclination)
-    print(f"receptance_check: V = {speed:.6g} m/s, η = {args.loss_factor:g}; wheelset {wheelset.n} DOFs, "
+    print(f"receptance_check: V = {speed:.6g} m/s, η = {args.loss_factor:g}, β = {args.stiffness_damping:g} s; "
+          f"wheelset {wheelset.n} DOFs, "
           f"rail {rail.n} DOFs, in {len(wheelset.classes)} and {len(rail.classes)} symmetry classes "
           f"(set-up {wheelset.setup_seconds + rail.setup_seconds:.1f} s)", flush=True)
     print("direct FE receptances, |H| (m/N) and phase (rad):")
     print(" f (Hz) " + "".join(f"{n:>24}" for n in names))
     direct = {}
     for f in frequencies:
-        direct[f] = wheelset_receptances(wheelset, f, args.loss_factor)
-        direct[f].update(track_receptances(rail, f, args.loss_factor, axes))
+        direct[f] = wheelset_receptances(wheelset, f, damping)
+        direct[f].update(track_receptances(rail, f, damping, axes))
         print(f"{f:7.0f} " + "".join(f"{polar(direct[f][n]):>24}" for n in names), flush=True)
     print(f"direct solves: {len(frequencies)} frequencies, numeric LU {wheelset.factorise_seconds:.1f} s "
           f"(wheelset) + {rail.factorise_seconds:.1f} s (rail), largest residual ‖Z x − e‖ "

@@ -6,7 +6,7 @@ receptance_check.py on two made-up FE artifacts with mirror maps (a 4-node "whee
 y = ∓0.75, and a 4-node "rail") against a CSV of their receptances from a dense numpy solve of the whole
 operator, rotated by an independently built cant rotation: it must pass to round-off, and fail (exit status 1)
 when one receptance is off by 2 %, or when the wheelset's contact nodes are swapped in the CSV. Then the three
-plotting scripts on generated CSVs and coupled results: they must run and write their figures."""
+plotting scripts on generated CSVs, a linear response and a coupled result: they must run and write their figures."""
 import csv
 import math
 import os
@@ -19,7 +19,7 @@ import numpy as np
 import scipy.sparse as sparse
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SPEED, ETA, INCLINATION = 30.0, 0.02, 1.0 / 40.0
+SPEED, BETA, INCLINATION = 30.0, 2e-5, 1.0 / 40.0
 FREQUENCIES = [0.0, 40.0, 41.0, 300.0, 2999.0, 3000.0]
 
 
@@ -65,10 +65,10 @@ def write_static(path):
 
 
 def dense_response(m, frequency):
-    """The inverse of the whole frequency-domain operator (K_eq (1 + iη) − ω² M + iω C_eq)."""
+    """The inverse of the whole frequency-domain operator (K_eq (1 + iωβ) − ω² M + iω C_eq)."""
     w = 2 * math.pi * frequency
     k_eq = m["K"] + m["Kw"] - SPEED ** 2 * m["A"] + SPEED * m["Kcw"]
-    return np.linalg.inv(k_eq * (1 + 1j * ETA) - w ** 2 * m["M"] + 1j * w * (m["Cw"] - 2 * SPEED * m["G"]))
+    return np.linalg.inv(k_eq * (1 + 1j * w * BETA) - w ** 2 * m["M"] + 1j * w * (m["Cw"] - 2 * SPEED * m["G"]))
 
 
 def receptance_rows(wheelset, rail, wheelset_left, wheelset_right, rail_node, swap=False):
@@ -150,8 +150,8 @@ def main():
         good = receptance_rows(wheelset, rail, 1, 0, 0)
         table = os.path.join(d, "R.csv")
         write_rows(table, good)
-        arguments = [check, "--wheelset", wheelset_dir, "--rail", rail_dir, "--csv", table, "--loss-factor",
-                     str(ETA), "--frequencies", "40", "300", "3000"]
+        arguments = [check, "--wheelset", wheelset_dir, "--rail", rail_dir, "--csv", table, "--stiffness-damping",
+                     str(BETA), "--frequencies", "40", "300", "3000"]
         # Dense inverse against sparse LU per mirror class: round-off of a 12 × 12 system (κ ~ 1e3).
         expect(run(*arguments, "--tolerance", "1e-9"), 0, "exact receptances pass at 1e-9")
         off = [dict(r) for r in good]
@@ -181,9 +181,14 @@ def main():
         forces[:, 0] = 6e4 + 1e3 * np.sin(2 * math.pi * 500 * 1e-5 * t)
         write_coupled(os.path.join(d, "n.coupled.h5"), "decoupled-foh", forces)
         forces[:, 0] += 10.0 * np.sin(2 * math.pi * 800 * 1e-5 * t)
-        write_coupled(os.path.join(d, "l.coupled.h5"), "linearised-analytic", forces)
-        result = run(os.path.join(HERE, "linear_response.py"), "--linear", os.path.join(d, "l.coupled.h5"),
-                     "--nonlinear", os.path.join(d, "n.coupled.h5"), "-o", figures + "_response")
+        with h5py.File(os.path.join(d, "l.linear_response.h5"), "w") as f:
+            f.attrs["schema"], f.attrs["scheme"] = "railmodal.linear_response", "linearised-analytic"
+            f["time"] = 1e-5 * t
+            for side in ("left", "right"):
+                f[side + "/contact_forces"] = forces
+                f[side].attrs["mean_normal_force"] = 6e4
+        result = run(os.path.join(HERE, "linear_response.py"), os.path.join(d, "l.linear_response.h5"),
+                     os.path.join(d, "n.coupled.h5"), "-o", figures + "_response")
         expect(result, 0, "linear_response")
         # rms of 10 sin against rms of 1000 sin over whole periods: 1e-2.
         if "relative rms difference 1.000e-02" not in result.stdout:
