@@ -5,8 +5,10 @@
 Writes <prefix>_map.png/.pdf, the eigenvalue map at one speed (--speed, default the largest): frequency against
 real part (growth rate), coloured by the wheelset's energy share, the unstable ones (real part > 0) ringed; and
 <prefix>_speed.png/.pdf, the real part against speed of the --tracks eigenvalues of the largest real parts at
-that speed, each followed to the neighbouring speeds by the nearest frequency (an optimal one-to-one matching of
-the tracks to the eigenvalues at the next speed, |Δf| its cost). Prints the table of the unstable eigenvalues:
+that speed, each followed to the neighbouring speeds by the nearest eigenvalue of the same body content (an
+optimal one-to-one matching of the tracks to the eigenvalues at the next speed, its cost |Δλ| + |λ| |Δs_w|, λ =
+Re λ + 2πi f, s_w the wheelset's energy share: by frequency or |Δλ| alone, the quick case's unstable 730 Hz
+wheel mode jumped to rail modes a few Hz away). Prints the table of the unstable eigenvalues:
 speed, growth rate, frequency, damping ratio and energy shares.
 """
 import argparse
@@ -52,21 +54,26 @@ def eigenvalue_map(root, rows, speed):
 
 def tracks(table, speeds, reference, count):
     """count tracks of (real part, frequency) per speed, started from the eigenvalues of the largest real parts
-    at `reference` and matched outwards to the other speeds by the nearest frequency (NaN where a speed has
-    fewer eigenvalues than tracks)."""
+    at `reference` and matched outwards to the other speeds by the cost |Δλ| + |λ| |Δs_w| (NaN where a speed
+    has fewer eigenvalues than tracks)."""
     k = speeds.index(reference)
     start = at_speed(table, reference)
     chosen = np.argsort(start["real_per_s"])[::-1][:count]
     real = np.full((len(speeds), chosen.size), np.nan)
     frequency = np.full_like(real, np.nan)
     real[k], frequency[k] = start["real_per_s"][chosen], start["frequency_hz"][chosen]
+    start_share = start["wheelset_share"][chosen]
     for order in (range(k + 1, len(speeds)), range(k - 1, -1, -1)):
-        last = frequency[k].copy()  # each track's frequency at the last speed it was matched at
+        # Each track's λ and wheelset share at the last speed it was matched at.
+        last, share = real[k] + 2j * np.pi * frequency[k], start_share.copy()
         for i in order:
             rows = at_speed(table, speeds[i])
-            track, match = linear_sum_assignment(np.abs(last[:, None] - rows["frequency_hz"][None, :]))
+            candidates = rows["real_per_s"] + 2j * np.pi * rows["frequency_hz"]
+            cost = (np.abs(last[:, None] - candidates[None, :])
+                    + np.abs(last)[:, None] * np.abs(share[:, None] - rows["wheelset_share"][None, :]))
+            track, match = linear_sum_assignment(cost)
             real[i, track], frequency[i, track] = rows["real_per_s"][match], rows["frequency_hz"][match]
-            last[track] = frequency[i, track]
+            last[track], share[track] = candidates[match], rows["wheelset_share"][match]
     return real, frequency
 
 
@@ -78,7 +85,7 @@ def speed_figure(root, speeds, real, frequency, reference):
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set_xlabel("speed (m/s)")
     ax.set_ylabel("real part of λ (1/s)")
-    ax.set_title("the eigenvalues of the largest real parts, tracked by frequency")
+    ax.set_title("the eigenvalues of the largest real parts, tracked over speed")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
