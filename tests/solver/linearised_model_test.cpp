@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "common/error.hpp"
+#include "solver/coupled_integrators.hpp"
 #include "solver/integrators.hpp"
 #include "solver/linearised_wheelset_track.hpp"
 #include "synthetic_bodies.hpp"
@@ -245,13 +246,106 @@ TEST(LinearisedModel, RigidWheelOnTheRailHasTheTextbookP2Resonance) {
     return sum + local.dot(r.correction->contact * local);
   };
   // Started well below the bare wheel-on-spring frequency √(k/M).
-  const Complex s = mass_on_rail_root(mass, law.stiffness, rail_normal, {0.0, std::sqrt(law.stiffness / mass) / 4.0});
+  const Complex s =
+      mass_on_rail_root(mass, law.stiffness, rail_normal, {0.0, std::sqrt(law.stiffness / mass) / 4.0});
   double nearest = INFINITY;
-  for (const CoupledRoot& root : model.eigenvalues().roots) nearest = std::min(nearest, std::abs(root.value - s));
+  for (const CoupledRoot& root : model.eigenvalues().roots)
+    nearest = std::min(nearest, std::abs(root.value - s));
   // Both to round-off (the Newton root to its 1e-13 and a finite-difference slope; the Aberth root to 1e-13).
   EXPECT_LT(nearest, 1e-10 * std::abs(s)) << "P2 at " << s.imag() / (2.0 * kPi) << " Hz";
   std::printf("P2 resonance %.4f Hz, damping ratio %.4f (mass on the Hertz spring alone: %.1f Hz)\n",
               s.imag() / (2.0 * kPi), -s.real() / std::abs(s), std::sqrt(law.stiffness / mass) / (2.0 * kPi));
+}
+
+}  // namespace
+}  // namespace railmodal::solver
+
+namespace railmodal::solver {
+namespace {
+
+// Issue 15's identity: the coupled model of §6.7 with its contacts replaced by the linear law (6.138) is the
+// linearised model. (a) Newmark on the coupled model and Newmark on this model's assembled system (6.144)
+// solve the same implicit equations: equal to round-off; (b) the decoupled FOH on the coupled model converges
+// at second order to this model's analytic response (6.156).
+struct LinearLawRun {
+  Eigen::MatrixXd normal_forces;  // F₃ − N̄ per side (left, right) × samples
+};
+
+const double kAttack = 5e-3;
+
+double left_rough(double x) {
+  return 1e-6 * (std::sin(2.0 * kPi * x / 0.20) + 0.5 * std::sin(2.0 * kPi * x / 0.12));
+}
+double right_rough(double x) {
+  return 0.7e-6 * std::sin(2.0 * kPi * x / 0.15);
+}
+
+LinearLawRun coupled_run(bool newmark, double h, double sampling) {
+  const ModalBodyData w = wheelset(), r = rail();
+  const WheelsetTrackModel track(w, r, centred_state(), kSpeed);
+  const WheelsetTrackSettings settings{
+      .speed = kSpeed, .friction_coefficient = 0.4, .law = ContactLaw::linearised, .attack_angle = kAttack};
+  WheelRailContacts contacts(track, centred_state(), settings, left_rough, right_rough, h);
+  const TimeGrid grid{.t_end = 0.02, .step = h, .output_interval = sampling};
+  const CoupledResult result =
+      newmark ? integrate_coupled_newmark(track.bodies(), contacts, grid)
+              : integrate_coupled_decoupled(track.bodies(), contacts, grid, DecoupledOptions{});
+  LinearLawRun out{Eigen::MatrixXd(2, result.forces.cols())};
+  for (const contact::Side side : {contact::Side::left, contact::Side::right}) {
+    const Eigen::Index row = track.rows(side).rail_load, c = side == contact::Side::left ? 0 : 1;
+    const Eigen::Vector3d n =
+        (side == contact::Side::left ? centred_state().left : centred_state().right).frame.normal;
+    for (Eigen::Index i = 0; i < result.forces.cols(); ++i)
+      out.normal_forces(c, i) = -n.dot(result.forces.col(i).segment<3>(row));  // F_rail − F̄ = −ΔF₃ d, n·d = 1
+  }
+  return out;
+}
+
+TEST(LinearisedModel, IsTheCoupledModelWithTheLinearLaw) {
+  const Linearised l(0.4, kAttack, true);
+  const ContactRoughness roughness = [](double t, VectorXd& r) {
+    r.resize(2);
+    r << left_rough(kSpeed * t), right_rough(kSpeed * t);
+  };
+  const double sampling = 1e-4;
+  // (a) Newmark, both ways, at 10 µs.
+  const AssembledLinearSystem& a = l.assembled;
+  MatrixXd q = MatrixXd::Zero(2, a.output_rows.rows());
+  for (Eigen::Index c = 0; c < 2; ++c) {
+    const LinearContactPoint& p = l.model->contacts()[c];
+    q.block<1, 3>(c, l.model->output_offset(p.wheel_body) + p.wheel_output) = p.law.normal.transpose();
+    q.block<1, 3>(c, l.model->output_offset(p.rail_body) + p.rail_output) -= p.law.normal.transpose();
+  }
+  const DenseSecondOrderSystem approach(a.mass, a.damping, a.stiffness, a.roughness_load, q * a.output_rows,
+                                        q * a.roughness_feedthrough - MatrixXd::Identity(2, 2));
+  const TimeGrid grid{.t_end = 0.02, .step = 1e-5, .output_interval = sampling};
+  const IntegrationResult assembled_newmark = integrate_newmark(
+      approach, [&](double t, VectorXd& r) { roughness(t, r); }, grid);
+  MatrixXd linearised_forces = assembled_newmark.outputs;
+  for (Eigen::Index c = 0; c < 2; ++c) linearised_forces.row(c) *= -l.model->contacts()[c].law.stiffness;
+  const LinearLawRun coupled = coupled_run(true, 1e-5, sampling);
+  const double scale = linearised_forces.cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 100.0);  // the roughness does excite: N
+  // The same implicit equations in two orders of summation: round-off of 2000 steps (measured ~1e-14).
+  EXPECT_LT((coupled.normal_forces - linearised_forces).cwiseAbs().maxCoeff(), 1e-12 * scale);
+
+  // (b) FOH on the coupled model against the analytic response (at 1 µs: its own FOH of the roughness is then
+  // 25 times below the coarser runs' error): second order.
+  const LinearResponse exact = analytic_response(*l.model, l.model->eigenvalues(), roughness,
+                                                 {.t_end = 0.02, .step = 1e-6, .output_interval = sampling});
+  std::vector<double> errors;
+  for (const double h : {1e-5, 5e-6}) {
+    const LinearLawRun foh = coupled_run(false, h, sampling);
+    errors.push_back((foh.normal_forces - exact.normal_force).cwiseAbs().maxCoeff() / scale);
+  }
+  const double order = std::log2(errors[0] / errors[1]);
+  std::printf(
+      "coupled model with the linear law against the linearised model: Newmark %.2e; FOH %.2e, %.2e, order "
+      "%.3f\n",
+      (coupled.normal_forces - linearised_forces).cwiseAbs().maxCoeff() / scale, errors[0], errors[1], order);
+  EXPECT_GT(order, 1.8);
+  EXPECT_LT(order, 2.2);
+  EXPECT_LT(errors[1], 1e-3);
 }
 
 }  // namespace
