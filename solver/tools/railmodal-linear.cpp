@@ -387,12 +387,14 @@ void run_mode_shape(StageTool& tool, const Options& o) {
       l.model->modes(l.model->eigenvalues(), 2.0 * o.near_frequency + 1.0);
   const solver::CoupledMode* chosen = nullptr;
   for (const solver::CoupledMode& m : modes)
-    if (!chosen ||
-        std::abs(m.frequency_hz() - o.near_frequency) < std::abs(chosen->frequency_hz() - o.near_frequency))
+    if (m.energy_share(0) >= o.least_wheelset_share &&
+        (!chosen ||
+         std::abs(m.frequency_hz() - o.near_frequency) < std::abs(chosen->frequency_hz() - o.near_frequency)))
       chosen = &m;
-  if (!chosen) throw NumericalError("mode-shape: no coupled mode below twice --near-frequency");
+  if (!chosen)
+    throw NumericalError("mode-shape: no coupled mode below twice --near-frequency with the wheelset share asked");
 
-  // 3. The bodies' fields Φ_b q_b placed in the track (one .vtu or .msh set).
+  // 3. The bodies' fields Φ_b q_b placed in the track (one .vtu).
   tool.step("writing " + o.output_file);
   const std::string description =
       log::cat("coupled mode at ", chosen->frequency_hz(), " Hz, growth rate ", chosen->eigenvalue.real(),
