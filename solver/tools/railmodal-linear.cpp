@@ -263,6 +263,8 @@ void run_stability(StageTool& tool, const Options& o) {
     long unstable = 0, own = 0;
     double growth = -INFINITY;
     for (const solver::CoupledMode& m : modes) {
+      if (!m.energy_share.allFinite())
+        throw NumericalError(log::cat("the coupled mode at ", m.frequency_hz(), " Hz has no finite eigenvector"));
       const double f = m.frequency_hz(), sigma = m.eigenvalue.real();
       const bool grows = sigma > 0.0;
       unstable += grows;
