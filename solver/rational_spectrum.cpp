@@ -153,7 +153,10 @@ RationalRoots coupled_roots(const PoleExpansion& e, const RationalRootOptions& o
   const double tiny = kDeflationUlps * std::numeric_limits<double>::epsilon() * rho;
   for (size_t gi = 0; gi < e.blocks.size(); ++gi) {
     const PoleExpansion::Block& g = e.blocks[gi];
-    const VectorXcd eig = g.matrix.eigenvalues();
+    // A nilpotent block (the spin's Jordan block: T² = 0) has the exact eigenvalue 0; a dense solver finds it
+    // only to √ε ‖T‖, ±3e-7 1/s for the paper wheelset's, which would read as a growth.
+    const bool nilpotent = (g.matrix * g.matrix).norm() <= 1e-12 * g.matrix.squaredNorm();
+    const VectorXcd eig = nilpotent ? VectorXcd::Zero(g.matrix.rows()) : VectorXcd(g.matrix.eigenvalues());
     const bool silent = g.observed.norm() * g.driven.norm() <= tiny * e.constant.norm() ||
                         g.observed.norm() <= kRoundOffCoupling * g.observed_scale ||
                         g.driven.norm() <= kRoundOffCoupling * g.driven_scale;
