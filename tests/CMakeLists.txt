@@ -16,3 +16,9 @@ foreach(dir common mesher modal contact solver stages)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The pipeline's linearised-model scripts on generated models (pipelines/plot/test_linear_scripts.py, ~10 s):
+# the receptance check's direct FE solve against a dense inverse, its failures on a wrong receptance, swapped
+# wheels or a reversed cant, and the plotting scripts.
+add_test(NAME PipelineScripts.LinearisedModel
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/pipelines/plot/test_linear_scripts.py)
