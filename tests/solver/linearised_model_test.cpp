@@ -57,6 +57,20 @@ double relative(const MatrixXcd& a, const MatrixXcd& b) {
   return (a - b).norm() / b.norm();
 }
 
+// The assembled system (6.144) as one dense body driven by the two contacts' roughness r, its outputs the
+// contacts' approaches s = n·(y_wheel − y_rail) − r (6.143), from the assembled outputs.
+DenseSecondOrderSystem approach_system(const Linearised& l) {
+  const AssembledLinearSystem& a = l.assembled;
+  MatrixXd q = MatrixXd::Zero(2, a.output_rows.rows());
+  for (Eigen::Index c = 0; c < 2; ++c) {
+    const LinearContactPoint& p = l.model->contacts()[c];
+    q.block<1, 3>(c, l.model->output_offset(p.wheel_body) + p.wheel_output) = p.law.normal.transpose();
+    q.block<1, 3>(c, l.model->output_offset(p.rail_body) + p.rail_output) -= p.law.normal.transpose();
+  }
+  return DenseSecondOrderSystem(a.mass, a.damping, a.stiffness, a.roughness_load, q * a.output_rows,
+                                q * a.roughness_feedthrough - MatrixXd::Identity(2, 2));
+}
+
 // A direct solve of the assembled system (6.144) at s: y = (Y (s²M + sC + K)⁻¹ B_p + D_p) p.
 MatrixXcd assembled_receptance(const AssembledLinearSystem& a, Complex s) {
   const MatrixXcd impedance =
@@ -176,18 +190,7 @@ TEST(LinearisedModel, AnalyticResponseEqualsTheAssembledSystemsExactIntegration)
   const LinearResponse response = analytic_response(*l.model, roots, roughness, grid);
   EXPECT_LT(response.partial_fraction_error, 1e-10);
 
-  // The same system as one dense body driven by r, its outputs the contact approaches
-  // s = (I − QᵀRP)⁻¹(QᵀY q − r): in (6.144) terms, rows Qᵀ(Y_a) and feedthrough Qᵀ(D_r) − I... built from
-  // the assembled outputs: the approach is n·(y_wheel − y_rail) − r.
-  const AssembledLinearSystem& a = l.assembled;
-  MatrixXd q = MatrixXd::Zero(2, a.output_rows.rows());
-  for (Eigen::Index c = 0; c < 2; ++c) {
-    const LinearContactPoint& p = l.model->contacts()[c];
-    q.block<1, 3>(c, l.model->output_offset(p.wheel_body) + p.wheel_output) = p.law.normal.transpose();
-    q.block<1, 3>(c, l.model->output_offset(p.rail_body) + p.rail_output) -= p.law.normal.transpose();
-  }
-  const DenseSecondOrderSystem one(a.mass, a.damping, a.stiffness, a.roughness_load, q * a.output_rows,
-                                   q * a.roughness_feedthrough - MatrixXd::Identity(2, 2));
+  const DenseSecondOrderSystem one = approach_system(l);
   const IntegrationResult exact = integrate_decoupled(
       one, [&](double t, VectorXd& f) { roughness(t, f); }, grid, DecoupledOptions{});
   ASSERT_EQ(exact.outputs.cols(), response.approach.cols());
@@ -213,12 +216,6 @@ TEST(LinearisedModel, RefusesFrictionWithoutASlipDirection) {
   EXPECT_THROW(Linearised(NAN, 1e-3, true), railmodal::InputError);
   EXPECT_THROW(Linearised(0.4, 0.2, true), railmodal::InputError);
 }
-
-}  // namespace
-}  // namespace railmodal::solver
-
-namespace railmodal::solver {
-namespace {
 
 // The P2 resonance: a rigid wheel mass M moving along the contact normal, on the synthetic rail through the
 // Hertz spring k. Its coupled eigenvalue must be the root of the textbook characteristic equation of a mass
@@ -256,12 +253,6 @@ TEST(LinearisedModel, RigidWheelOnTheRailHasTheTextbookP2Resonance) {
   std::printf("P2 resonance %.4f Hz, damping ratio %.4f (mass on the Hertz spring alone: %.1f Hz)\n",
               s.imag() / (2.0 * kPi), -s.real() / std::abs(s), std::sqrt(law.stiffness / mass) / (2.0 * kPi));
 }
-
-}  // namespace
-}  // namespace railmodal::solver
-
-namespace railmodal::solver {
-namespace {
 
 // Issue 15's identity: the coupled model of §6.7 with its contacts replaced by the linear law (6.138) is the
 // linearised model. (a) Newmark on the coupled model and Newmark on this model's assembled system (6.144)
@@ -309,15 +300,7 @@ TEST(LinearisedModel, IsTheCoupledModelWithTheLinearLaw) {
   };
   const double sampling = 1e-4;
   // (a) Newmark, both ways, at 10 µs.
-  const AssembledLinearSystem& a = l.assembled;
-  MatrixXd q = MatrixXd::Zero(2, a.output_rows.rows());
-  for (Eigen::Index c = 0; c < 2; ++c) {
-    const LinearContactPoint& p = l.model->contacts()[c];
-    q.block<1, 3>(c, l.model->output_offset(p.wheel_body) + p.wheel_output) = p.law.normal.transpose();
-    q.block<1, 3>(c, l.model->output_offset(p.rail_body) + p.rail_output) -= p.law.normal.transpose();
-  }
-  const DenseSecondOrderSystem approach(a.mass, a.damping, a.stiffness, a.roughness_load, q * a.output_rows,
-                                        q * a.roughness_feedthrough - MatrixXd::Identity(2, 2));
+  const DenseSecondOrderSystem approach = approach_system(l);
   const TimeGrid grid{.t_end = 0.02, .step = 1e-5, .output_interval = sampling};
   const IntegrationResult assembled_newmark = integrate_newmark(
       approach, [&](double t, VectorXd& r) { roughness(t, r); }, grid);
