@@ -69,10 +69,16 @@ int wait_for_exit(pid_t pid) {
   return status;
 }
 
-// /proc/<pid>/stat: (parent pid, state), or nullopt once the process is gone.
+// /proc/<pid>/stat: (parent pid, state), or nullopt once the process is gone — also when it goes while its
+// file is read (the read then fails with ESRCH, which libstdc++ throws from the stream buffer).
 std::optional<std::pair<pid_t, char>> process_status(pid_t pid) {
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  std::string text;
+  try {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    text.assign(std::istreambuf_iterator<char>(stat), std::istreambuf_iterator<char>());
+  } catch (const std::ios_base::failure&) {
+    return std::nullopt;
+  }
   const std::size_t name_end = text.rfind(')');
   if (name_end == std::string::npos) return std::nullopt;
   std::istringstream fields(text.substr(name_end + 2));
