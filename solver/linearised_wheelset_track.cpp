@@ -344,6 +344,8 @@ constexpr double kCheckFrequencies[] = {7.0, 113.0, 997.0, 4001.0};
 
 LinearResponse analytic_response(const LinearisedModel& model, const RationalRoots& roots,
                                  const ContactRoughness& roughness, const TimeGrid& grid) {
+  if (!(grid.step > 0.0) || !(grid.t_end >= grid.step) || !(grid.output_interval >= 0.0))
+    throw InputError("analytic response: the time grid needs step > 0, end ≥ step and output interval ≥ 0");
   Stopwatch clock;
   const PoleExpansion& e = roots.reduced;
   const Index nc = model.contact_count();
