@@ -334,6 +334,13 @@ AssembledLinearSystem LinearisedModel::assembled() const {
   return a;
 }
 
+MatrixXcd AssembledLinearSystem::receptance(Complex s) const {
+  const MatrixXcd impedance =
+      (s * s) * mass.cast<Complex>() + s * damping.cast<Complex>() + stiffness.cast<Complex>();
+  return output_rows.cast<Complex>() * impedance.partialPivLu().solve(external_load.cast<Complex>()) +
+         external_feedthrough.cast<Complex>();
+}
+
 namespace {
 
 // The partial fractions' check points (6.157): across the band of a wheel/rail model, away from s = 0 where

@@ -65,6 +65,8 @@ struct CoupledMode {
 struct AssembledLinearSystem {
   MatrixXd mass, damping, stiffness, external_load, roughness_load, output_rows, external_feedthrough,
       roughness_feedthrough;
+  // A direct dense solve at s: y = (Y (s²M + sC + K)⁻¹ B_p + D_p) p, the receptance (6.147) is checked by.
+  MatrixXcd receptance(Complex s) const;
 };
 
 class LinearisedModel {

@@ -155,11 +155,7 @@ void check_against_assembled(const solver::LinearisedModel& model, const std::ve
   const solver::AssembledLinearSystem a = model.assembled();
   for (const double f : frequencies) {
     const Complex s(0.0, kTwoPi * f);
-    const Eigen::MatrixXcd impedance =
-        (s * s) * a.mass.cast<Complex>() + s * a.damping.cast<Complex>() + a.stiffness.cast<Complex>();
-    const Eigen::MatrixXcd direct =
-        a.output_rows.cast<Complex>() * impedance.partialPivLu().solve(a.external_load.cast<Complex>()) +
-        a.external_feedthrough.cast<Complex>();
+    const Eigen::MatrixXcd direct = a.receptance(s);
     const double difference =
         (model.coupled_receptance(s) - direct).cwiseAbs().maxCoeff() / direct.cwiseAbs().maxCoeff();
     log::info("check at ", f, " Hz: the low-rank formula (6.147) against a direct solve of the assembled ",
@@ -264,7 +260,8 @@ void run_stability(StageTool& tool, const Options& o) {
     double growth = -INFINITY;
     for (const solver::CoupledMode& m : modes) {
       if (!m.energy_share.allFinite())
-        throw NumericalError(log::cat("the coupled mode at ", m.frequency_hz(), " Hz has no finite eigenvector"));
+        throw NumericalError(
+            log::cat("the coupled mode at ", m.frequency_hz(), " Hz has no finite eigenvector"));
       const double f = m.frequency_hz(), sigma = m.eigenvalue.real();
       const bool grows = sigma > 0.0;
       unstable += grows;
@@ -394,7 +391,8 @@ void run_mode_shape(StageTool& tool, const Options& o) {
          std::abs(m.frequency_hz() - o.near_frequency) < std::abs(chosen->frequency_hz() - o.near_frequency)))
       chosen = &m;
   if (!chosen)
-    throw NumericalError("mode-shape: no coupled mode below twice --near-frequency with the wheelset share asked");
+    throw NumericalError(
+        "mode-shape: no coupled mode below twice --near-frequency with the wheelset share asked");
 
   // 3. The bodies' fields Φ_b q_b placed in the track (one .vtu).
   tool.step("writing " + o.output_file);

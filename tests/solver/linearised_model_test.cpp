@@ -71,14 +71,6 @@ DenseSecondOrderSystem approach_system(const Linearised& l) {
                                 q * a.roughness_feedthrough - MatrixXd::Identity(2, 2));
 }
 
-// A direct solve of the assembled system (6.144) at s: y = (Y (s²M + sC + K)⁻¹ B_p + D_p) p.
-MatrixXcd assembled_receptance(const AssembledLinearSystem& a, Complex s) {
-  const MatrixXcd impedance =
-      (s * s) * a.mass.cast<Complex>() + s * a.damping.cast<Complex>() + a.stiffness.cast<Complex>();
-  return a.output_rows.cast<Complex>() * impedance.partialPivLu().solve(a.external_load.cast<Complex>()) +
-         a.external_feedthrough.cast<Complex>();
-}
-
 TEST(LinearisedModel, ReceptancesEqualTheAssembledSystemsDirectSolve) {
   for (const double mu : {0.0, 0.4}) {
     const Linearised l(mu, 5e-3, true);
@@ -105,7 +97,7 @@ TEST(LinearisedModel, ReceptancesEqualTheAssembledSystemsDirectSolve) {
       }
       // The low-rank formula (6.147) against the assembled system, to round-off (the issue asks 1e-10;
       // measured 1e-13).
-      EXPECT_LT(relative(l.model->coupled_receptance(s), assembled_receptance(l.assembled, s)), 1e-11)
+      EXPECT_LT(relative(l.model->coupled_receptance(s), l.assembled.receptance(s)), 1e-11)
           << "mu " << mu << " at " << f << " Hz";
       // F from the receptances (6.146) and from the pole expansion (6.148): one formula, two evaluations.
       EXPECT_LT(relative(l.model->expansion().characteristic(s), l.model->characteristic(s)), 1e-12);
