@@ -157,8 +157,12 @@ Eigen::MatrixXd zero_frequency_coordinates(const ReducedModel& model, Eigen::Ind
   return coordinates;
 }
 
+Eigen::MatrixXd modal_equivalent_damping(const ReducedModel& model, double speed) {
+  return model.Cw - (2.0 * speed) * model.G;
+}
+
 Eigen::MatrixXd modal_damping(const ReducedModel& model, double speed) {
-  Eigen::MatrixXd c = model.Cw - (2.0 * speed) * model.G;
+  Eigen::MatrixXd c = modal_equivalent_damping(model, speed);
   c.diagonal() += 2.0 * model.zeta.cwiseProduct(model.omega);
   return c;
 }

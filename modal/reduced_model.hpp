@@ -76,6 +76,8 @@ Eigen::MatrixXd zero_frequency_coordinates(const ReducedModel& model, Eigen::Ind
 // K̃(V) = diag(ω²) + K̃w − V² Ã + V K̃cw  (eqs. 2.8, 2.8a)
 Eigen::MatrixXd modal_stiffness(const ReducedModel& model, double speed);
 // C̃(V) = diag(2ζω) + C̃w − 2V G̃  (eq. 2.8)
+// Φᵀ C_eq(V) Φ = C̃w − 2V G̃: the physical damping's projection, without the modal damping ζ (eq. 5.8)
+Eigen::MatrixXd modal_equivalent_damping(const ReducedModel& model, double speed);
 Eigen::MatrixXd modal_damping(const ReducedModel& model, double speed);
 
 // Writes railmodal.modes: the modes, their quality and the reduced model.

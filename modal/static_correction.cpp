@@ -25,76 +25,163 @@ double required_attribute(const io::ArtifactReader& reader, const std::string& k
   return *value;
 }
 
+// K̃(V)⁻¹ of the first m modes, bordered like the physical problem where there are zero-frequency fields
+// (eq. 5.5): their modal coordinates E₀ᵀη are held at zero, their inertia balances the loads' resultants.
+class ModalFlexibility {
+ public:
+  ModalFlexibility(const ReducedModel& model, double speed, Eigen::Index zero_fields)
+      : m_(model.mode_count()) {
+    const Eigen::MatrixXd e0 = zero_frequency_coordinates(model, zero_fields);
+    const Eigen::Index r = e0.cols();
+    Eigen::MatrixXd k = Eigen::MatrixXd::Zero(m_ + r, m_ + r);
+    k.topLeftCorner(m_, m_) = modal_stiffness(model, speed);
+    k.topRightCorner(m_, r) = e0;
+    k.bottomLeftCorner(r, m_) = e0.transpose();
+    lu_.compute(k);
+    stiffness_ = std::move(k);
+    // K̃ ≈ diag(ω²) below the critical speed, condition ~ (ω_m/ω_1)²; a reciprocal
+    // condition under 1e-14 means the modal stiffness is singular to working precision.
+    if (!(lu_.rcond() >= 1e-14)) {  // NaN fails too
+      throw NumericalError(log::cat("static correction: the modal stiffness is singular at V = ", speed,
+                                    " m/s (reciprocal condition ", lu_.rcond(), ")"));
+    }
+  }
+  // η = K̃⁻¹ loads, m x loads.cols().
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& loads) const { return lu_.solve(padded(loads)).topRows(m_); }
+  // η = K̃⁻ᵀ loads, by an LU of the transpose (needed once per correction).
+  Eigen::MatrixXd solve_transposed(const Eigen::MatrixXd& loads) const {
+    return Eigen::PartialPivLU<Eigen::MatrixXd>(stiffness_.transpose()).solve(padded(loads)).topRows(m_);
+  }
+
+ private:
+  Eigen::MatrixXd padded(const Eigen::MatrixXd& loads) const {
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(stiffness_.rows(), loads.cols());
+    rhs.topRows(m_) = loads;
+    return rhs;
+  }
+  Eigen::Index m_;
+  Eigen::MatrixXd stiffness_;  // bordered
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+};
+
 // The modal part of eq. 5.1 and R = full − modal at the contact and output rows, for the first m modes
 // (Φᵀ B = Φ_cᵀ).
-void subtract_modal_flexibility(const ReducedModel& model, double speed, Eigen::Index zero_fields,
+void subtract_modal_flexibility(const ReducedModel& model, double speed, const ModalFlexibility& modal,
                                 StaticCorrection& correction) {
-  // With zero-frequency fields the modal static problem is bordered like the physical one (eq. 5.5): their
-  // modal coordinates E₀ᵀη are held at zero, their inertia balances the loads' resultants.
-  const Eigen::MatrixXd e0 = zero_frequency_coordinates(model, zero_fields);
-  const Eigen::Index m = model.mode_count(), r = e0.cols();
-  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(m + r, m + r);
-  k.topLeftCorner(m, m) = modal_stiffness(model, speed);
-  k.topRightCorner(m, r) = e0;
-  k.bottomLeftCorner(r, m) = e0.transpose();
-  const Eigen::PartialPivLU<Eigen::MatrixXd> modal_lu(k);
-  // K̃ ≈ diag(ω²) below the critical speed, condition ~ (ω_m/ω_1)²; a reciprocal
-  // condition under 1e-14 means the modal stiffness is singular to working precision.
-  if (!(modal_lu.rcond() >= 1e-14)) {  // NaN fails too
-    throw NumericalError(log::cat("static correction: the modal stiffness is singular at V = ", speed,
-                                  " m/s (reciprocal condition ", modal_lu.rcond(), ")"));
-  }
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m + r, model.contact_rows.rows());
-  rhs.topRows(m) = model.contact_rows.transpose();
-  const Eigen::MatrixXd modal_coordinates = modal_lu.solve(rhs).topRows(m);
+  const Eigen::MatrixXd eta = modal.solve(model.contact_rows.transpose());
   correction.speed = speed;
   correction.modes = model.mode_count();
-  correction.modal_contact = model.contact_rows * modal_coordinates;
+  correction.modal_contact = model.contact_rows * eta;
   correction.contact = correction.full_contact - correction.modal_contact;
-  correction.output = correction.full_output - model.output_rows * modal_coordinates;
+  correction.output = correction.full_output - model.output_rows * eta;
   correction.identity_error =
       (correction.modal_contact + correction.contact - correction.full_contact).norm() /
       correction.full_contact.norm();
 }
 
+bool exactly_symmetric(const SparseMatrix& a) {
+  return SparseMatrix(a - SparseMatrix(a.transpose())).norm() == 0.0;
+}
+
+// The series of eqs. 5.7–5.8 from the residual fields X̂ = Ĝ B (right) and Ŷ = Ĝᵀ B (left), Ĝ = K_eq⁻¹ − Φ K̃⁻¹
+// Φᵀ: R₁ = −Ŷᵀ C_eq X̂, R₂ = Ŷᵀ C_eq Ĝ C_eq X̂ − Ŷᵀ M X̂. `right` is K_eq⁻¹ B (all DOFs).
+void add_residual_series(const FeModel& fe, const ReducedModel& model, double speed,
+                         const Eigen::MatrixXd& shapes, const StaticFlexibility& flexibility,
+                         const ModalFlexibility& modal, const Eigen::MatrixXd& static_displacements,
+                         StaticCorrection& correction) {
+  if (shapes.rows() != fe.dof_count() || shapes.cols() != model.mode_count())
+    throw InputError(log::cat("static correction: ", shapes.rows(), " x ", shapes.cols(), " mode shapes for ",
+                              fe.dof_count(), " DOFs and ", model.mode_count(), " modes"));
+  const Eigen::MatrixXd phi_c_t = model.contact_rows.transpose();
+  // The residual fields: the physical flexibility less the modes' (eq. 5.1 at every DOF). Their
+  // subtraction loses only what R₀'s does; a series in s of K_eq⁻¹ itself would lose (ω_m/ω_1)⁴.
+  const Eigen::MatrixXd right = static_displacements - shapes * modal.solve(phi_c_t);
+  const SparseMatrix k_eq = equivalent_stiffness(fe, speed);
+  Eigen::MatrixXd left = right;
+  if (!exactly_symmetric(k_eq)) {
+    const StaticFlexibility transposed(fe, speed, true);
+    left = transposed.solve(unit_columns(fe.dof_count(), fe.contact_dofs)).displacements -
+           shapes * modal.solve_transposed(phi_c_t);
+  }
+  const SparseMatrix damping = equivalent_damping(fe, speed);
+  const Eigen::MatrixXd damped = damping * right;
+  const Eigen::MatrixXd residual_of_damped =
+      flexibility.solve(damped).displacements - shapes * modal.solve(shapes.transpose() * damped);
+  correction.first_order = -left.transpose() * damped;
+  correction.second_order =
+      left.transpose() * (damping * residual_of_damped) - left.transpose() * (fe.M * right);
+}
+
 }  // namespace
 
-StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen::MatrixXd& loads) {
+// The stiffness and its LU; 64-bit indices (umfpack_dl): the LU of the paper rail's K_eq outgrows
+// umfpack_di's 32-bit workspace. UMFPACK keeps a reference to the matrix, which lives here with it.
+struct StaticFlexibility::Factorisation {
+  using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
+  LongMatrix k_eq;
+  Eigen::UmfPackLU<LongMatrix> lu;
+  Eigen::Index dofs = 0, fields = 0;
+  double norm = 0.0;  // ‖K_eq‖₁ (bordered)
+};
+
+StaticFlexibility::StaticFlexibility(const FeModel& fe, double speed, bool transposed)
+    : factorisation_(std::make_unique<Factorisation>()), speed_(speed) {
   // With zero-frequency fields Φ₀ (the spin, a free body's rigid motions) K_eq is singular at V = 0: the
   // elastic response to loads that the fields' inertia balances (inertia relief) is the solution of the
   // bordered system with Φ₀ᵀ M X = 0 (eq. 5.5), exact and regular at every V.
   const Eigen::MatrixXd zero_fields = zero_frequency_fields(fe);
-  const Eigen::Index n = fe.dof_count(), r = zero_fields.cols();
   SparseMatrix k_eq = equivalent_stiffness(fe, speed);
-  if (r > 0) k_eq = bordered(k_eq, fe.M * zero_fields);
+  if (transposed) k_eq = SparseMatrix(k_eq.transpose());
+  if (zero_fields.cols() > 0)
+    k_eq = bordered(k_eq, fe.M * zero_fields);  // M symmetric: the border's transpose
   k_eq.makeCompressed();
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n + r, loads.cols());
-  rhs.topRows(n) = loads;
-  // 64-bit indices (umfpack_dl): the LU of the paper rail's K_eq outgrows umfpack_di's 32-bit workspace.
-  const Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long> k_eq_long = k_eq;
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>> lu(k_eq_long);
-  if (lu.info() != Eigen::Success) {
+  Factorisation& f = *factorisation_;
+  f.dofs = fe.dof_count();
+  f.fields = zero_fields.cols();
+  f.norm = one_norm(k_eq);
+  f.k_eq = k_eq;
+  f.k_eq.makeCompressed();
+  f.lu.compute(f.k_eq);
+  if (f.lu.info() != Eigen::Success) {
     throw NumericalError(log::cat("static solve: UMFPACK could not factorise K_eq at V = ", speed,
                                   " m/s (singular stiffness, or out of memory)"));
   }
+}
+
+StaticFlexibility::~StaticFlexibility() = default;
+
+StaticSolution StaticFlexibility::solve(const Eigen::MatrixXd& loads) const {
+  const Factorisation& f = *factorisation_;
   StaticSolution solution;
-  const Eigen::MatrixXd x = lu.solve(rhs);
-  solution.displacements = x.topRows(n);
-  const double residual = (k_eq * x - rhs).norm();
+  // No load (an undamped body's X₁ = K⁻¹ C X₀): no displacement, exactly (NaN loads are not zero).
+  if (loads.norm() == 0.0) {
+    solution.displacements = Eigen::MatrixXd::Zero(f.dofs, loads.cols());
+    return solution;
+  }
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(f.dofs + f.fields, loads.cols());
+  rhs.topRows(f.dofs) = loads;
+  const Eigen::MatrixXd x = f.lu.solve(rhs);
+  solution.displacements = x.topRows(f.dofs);
+  const double residual = (f.k_eq * x - rhs).norm();
   solution.relative_residual = residual / loads.norm();
   // The gate is the normwise backward error: steel on soft springs (the wheelset on its suspension) has
   // displacements ~1e5 times those of the rail per newton, so ‖K_eq X − B‖ / ‖B‖ alone sits at its round-off
   // floor ε ‖|K_eq| |X|‖ / ‖B‖ ~ 1e-9 there although the solve is sound.
-  const double backward = residual / (one_norm(k_eq) * x.norm() + rhs.norm());
+  const double backward = residual / (f.norm * x.norm() + rhs.norm());
   if (!(backward <= kMaxStaticBackwardError)) {
     throw NumericalError(log::cat("static solve: backward error ", backward, " (relative residual ",
-                                  solution.relative_residual, ") at V = ", speed,
+                                  solution.relative_residual, ") at V = ", speed_,
                                   " m/s (K_eq nearly singular)"));
   }
   return solution;
 }
 
-StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed) {
+StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen::MatrixXd& loads) {
+  return StaticFlexibility(fe, speed).solve(loads);
+}
+
+StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed,
+                                   const Eigen::MatrixXd* shapes) {
   if (fe.contact_dofs != model.contact_dofs || fe.output_dofs != model.output_dofs) {
     throw InputError(
         "static correction: the FE model and the modes disagree on the contact/output DOFs "
@@ -110,14 +197,17 @@ StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model,
   }
   // Physical static flexibility, eq. 5.1 first term: K_eq⁻¹ B at the contact and output rows.
   StaticCorrection correction;
-  const Eigen::MatrixXd loads = unit_columns(fe.dof_count(), fe.contact_dofs);
-  const StaticSolution solution = static_displacements(fe, speed, loads);
+  const StaticFlexibility flexibility(fe, speed);
+  const StaticSolution solution = flexibility.solve(unit_columns(fe.dof_count(), fe.contact_dofs));
   correction.static_solve_residual = solution.relative_residual;
   correction.full_contact = solution.displacements(fe.contact_dofs, Eigen::all);
   correction.full_output = solution.displacements(fe.output_dofs, Eigen::all);
-  // Modal static flexibility, eq. 5.1 second term.
+  // Modal static flexibility, eq. 5.1 second term; the series, eq. 5.8.
   correction.zero_fields = fields;
-  subtract_modal_flexibility(model, speed, fields, correction);
+  const ModalFlexibility modal(model, speed, fields);
+  subtract_modal_flexibility(model, speed, modal, correction);
+  if (shapes)
+    add_residual_series(fe, model, speed, *shapes, flexibility, modal, solution.displacements, correction);
   return correction;
 }
 
@@ -131,8 +221,28 @@ StaticCorrection truncated_correction(const StaticCorrection& correction, const 
   const Eigen::Index fields = correction.zero_fields >= 0
                                   ? correction.zero_fields
                                   : static_cast<Eigen::Index>(model.rigid_modes().size());
-  subtract_modal_flexibility(model, speed, fields, truncated);
+  subtract_modal_flexibility(model, speed, ModalFlexibility(model, speed, fields), truncated);
+  if (model.mode_count() != correction.modes) {
+    truncated.first_order.resize(0, 0);
+    truncated.second_order.resize(0, 0);
+  }
   return truncated;
+}
+
+StaticCorrection with_stiffness_damping(const StaticCorrection& correction, double beta) {
+  if (!correction.has_series())
+    throw InputError(
+        "static correction: no residual series (made by truncation or by a railmodal-static before schema "
+        "version 4)");
+  if (!(beta >= 0.0) || !std::isfinite(beta))
+    throw InputError(log::cat("stiffness damping β = ", beta, " s: must be finite and >= 0"));
+  // C_eq → C_eq + β K_eq in eq. 5.8, with Ĝ K_eq Ĝ = Ĝ (K̃ = Φᵀ K_eq Φ): R₁ − β R₀, R₂ − 2β R₁ + β² R₀
+  // (eq. 5.9).
+  StaticCorrection damped = correction;
+  damped.first_order = correction.first_order - beta * correction.contact;
+  damped.second_order =
+      correction.second_order - 2.0 * beta * correction.first_order + beta * beta * correction.contact;
+  return damped;
 }
 
 void write_static_correction(const StaticCorrection& correction, io::ArtifactWriter& writer) {
@@ -141,6 +251,10 @@ void write_static_correction(const StaticCorrection& correction, io::ArtifactWri
   writer.write("full_static/contact", correction.full_contact, "m/N");
   writer.write("full_static/output", correction.full_output, "m/N");
   writer.write("modal_static/contact", correction.modal_contact, "m/N");
+  if (correction.has_series()) {
+    writer.write("residual_series/first_order", correction.first_order, "m s/N");
+    writer.write("residual_series/second_order", correction.second_order, "m s^2/N");
+  }
   writer.set_attribute("", "speed", correction.speed);
   writer.set_attribute("", "modes", static_cast<long long>(correction.modes));
   writer.set_attribute("", "zero_frequency_fields", static_cast<long long>(correction.zero_fields));
@@ -170,6 +284,10 @@ StaticCorrection read_static_correction(const std::filesystem::path& path) {
   correction.full_contact = reader.read_matrix("full_static/contact", n_c, n_c);
   correction.full_output = reader.read_matrix("full_static/output", correction.output.rows(), n_c);
   correction.modal_contact = reader.read_matrix("modal_static/contact", n_c, n_c);
+  if (reader.has("residual_series/first_order")) {
+    correction.first_order = reader.read_matrix("residual_series/first_order", n_c, n_c);
+    correction.second_order = reader.read_matrix("residual_series/second_order", n_c, n_c);
+  }
   return correction;
 }
 

@@ -5,11 +5,15 @@
 //
 // at one speed V, K_eq = K + Kw − V² A + V Kcw (non-symmetric) and K̃ = K̃(V)
 // of the first m modes. Only the rows of R at the loaded and output DOFs are
-// formed, so only those rows of Φ are needed.
+// formed, so only those rows of Φ are needed. For receptances, the residual's
+// frequency dependence to second order, R(s) = R₀ + s R₁ + s² R₂ (eq. 5.7), at
+// the loaded DOFs: the truncated modes' own damping and inertia, from the
+// residual fields, for which the whole Φ is needed.
 #pragma once
 
 #include <Eigen/Dense>
 #include <filesystem>
+#include <memory>
 
 #include "modal/fe_model.hpp"
 #include "modal/reduced_model.hpp"
@@ -22,8 +26,9 @@ namespace railmodal::modal {
 
 inline constexpr const char* kStaticSchema = "railmodal.static";
 // 2: full_static/output (truncation without a new solve); 3: the root attribute zero_frequency_fields (a free
-// base's six rigid modes hold one zero field, eq. 5.5a). Version 2 is still read.
-inline constexpr int kStaticSchemaVersion = 3;
+// base's six rigid modes hold one zero field, eq. 5.5a); 4: residual_series/ (eq. 5.7).
+// Versions 2 and 3 are still read (without the series).
+inline constexpr int kStaticSchemaVersion = 4;
 inline constexpr int kStaticOldestReadableVersion = 2;
 
 struct StaticCorrection {
@@ -37,6 +42,11 @@ struct StaticCorrection {
   Eigen::MatrixXd full_contact;   // (K_eq⁻¹ B)_c: the physical static flexibility at the loaded DOFs
   Eigen::MatrixXd full_output;    // (K_eq⁻¹ B)_o: the same at the output DOFs
   Eigen::MatrixXd modal_contact;  // Φ_c K̃⁻¹ Φ_cᵀ: what the m modes alone give
+  // The residual's series in s at the loaded DOFs (eq. 5.7): R₁ (m s/N) and R₂ (m s²/N). Empty when made
+  // without the mode shapes, by truncation (eq. 5.3 needs no shapes, eq. 5.8 does) or from a version 2 or 3
+  // file.
+  Eigen::MatrixXd first_order, second_order;
+  bool has_series() const { return first_order.size() > 0; }
   // ‖Φ_c K̃⁻¹ Φ_cᵀ + R_cc − (K_eq⁻¹B)_c‖ / ‖(K_eq⁻¹B)_c‖ (eq. 5.2, Frobenius).
   double identity_error = 0.0;
   // ‖K_eq X − B‖ / ‖B‖ of the sparse static solve (Frobenius).
@@ -47,21 +57,43 @@ struct StaticSolution {
   Eigen::MatrixXd displacements;   // X = K_eq(V)⁻¹ loads (n_dofs x loads.cols())
   double relative_residual = 0.0;  // ‖K_eq X − loads‖ / ‖loads‖ (Frobenius)
 };
-// Sparse LU (UMFPACK) factorised once for all load columns; with zero-frequency fields Φ₀ (the wheelset's
-// spin, a free body) the bordered system of eq. 5.5 (inertia relief: X M-orthogonal to Φ₀). NumericalError
-// if the matrix is singular or the residual shows it nearly is.
+// K_eq(V)⁻¹ by a sparse LU (UMFPACK) factorised once for every solve; with zero-frequency fields Φ₀ (the
+// wheelset's spin, a free body) the bordered system of eq. 5.5 (inertia relief: X M-orthogonal to Φ₀).
+// NumericalError if the matrix is singular or a solve's residual shows it nearly is.
+// `transposed`: K_eq(V)ᵀ's (the left residual fields of eq. 5.8; K_eq is non-symmetric for V Kcw ≠ 0).
+class StaticFlexibility {
+ public:
+  StaticFlexibility(const FeModel& fe, double speed, bool transposed = false);
+  ~StaticFlexibility();
+  StaticFlexibility(const StaticFlexibility&) = delete;
+  StaticFlexibility& operator=(const StaticFlexibility&) = delete;
+  StaticSolution solve(const Eigen::MatrixXd& loads) const;
+
+ private:
+  struct Factorisation;
+  std::unique_ptr<Factorisation> factorisation_;
+  double speed_;
+};
 StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen::MatrixXd& loads);
 
 // R of eq. 5.1 for the modes of `model` (already truncated to m), both terms bordered by the zero-frequency
-// fields where there are any (eq. 5.5). The loaded DOFs are model.contact_dofs, which must be the FE
-// model's; the rigid-body modes kept must be the FE model's zero-frequency fields (InputError otherwise).
-StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed);
+// fields where there are any (eq. 5.5); with `shapes` (the same m modes' Φ, dofs x m) its series (eqs.
+// 5.7–5.8) too. The loaded DOFs are model.contact_dofs, which must be the FE model's; the rigid-body modes
+// kept must be the FE model's zero-frequency fields (InputError otherwise).
+StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed,
+                                   const Eigen::MatrixXd* shapes = nullptr);
 
 // R for the modes of `model` (the first m of those the correction was made with, or any other m of the
 // same FE model) from the physical flexibility (K_eq⁻¹B)_c,o the correction carries, which does not
-// depend on m (eq. 5.3): truncation needs no new static solve. InputError if the speed differs.
+// depend on m (eq. 5.3): truncation needs no new static solve. InputError if the speed differs. The series
+// is dropped (it needs the residual fields, eq. 5.8), unless m is the correction's own.
 StaticCorrection truncated_correction(const StaticCorrection& correction, const ReducedModel& model,
                                       double speed);
+
+// The correction of the same body with a stiffness-proportional damping β K_eq(V) added to its physical
+// damping (and β K̃(V) to the modes'), from the series alone (eq. 5.9): R₁ − β R₀, R₂ − 2β R₁ + β² R₀.
+// InputError without the series or for β not finite or negative.
+StaticCorrection with_stiffness_damping(const StaticCorrection& correction, double beta);
 
 void write_static_correction(const StaticCorrection& correction, io::ArtifactWriter& writer);
 StaticCorrection read_static_correction(const std::filesystem::path& path);

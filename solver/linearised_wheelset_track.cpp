@@ -97,6 +97,27 @@ std::vector<LinearContactPoint> wheelset_track_contacts(const WheelsetTrackModel
   return contacts;
 }
 
+std::vector<ResidualSeries> wheelset_track_residual_series(const ModalBodyData& wheelset,
+                                                           const ModalBodyData& rail,
+                                                           const contact::WheelsetQuasiStaticState& state) {
+  const auto series_of = [](const ModalBodyData& body, const char* what) -> const modal::StaticCorrection& {
+    if (!body.correction || !body.correction->has_series())
+      throw InputError(log::cat(what, " static correction: no residual series R1, R2 (eq. 5.7): made for ",
+                                body.correction ? body.correction->modes : 0,
+                                " modes, or by a railmodal-static before static schema version 4; "
+                                "compute one for the modes kept, or give --residual quasi-static"));
+    return *body.correction;
+  };
+  const modal::StaticCorrection& w = series_of(wheelset, "wheelset");
+  const modal::StaticCorrection& r = series_of(rail, "rail");
+  const auto in_rail_frame = [&](const Eigen::Matrix3d& axes) {
+    return ResidualSeries{axes * r.first_order * axes.transpose(), axes * r.second_order * axes.transpose()};
+  };
+  return {{w.first_order, w.second_order},
+          in_rail_frame(state.left.rail_axes),
+          in_rail_frame(state.right.rail_axes)};
+}
+
 DenseSecondOrderSystem rigid_wheel_along_normal(double mass, const Eigen::Vector3d& normal) {
   if (!(mass > 0.0) || !std::isfinite(mass))
     throw InputError(log::cat("rigid wheel: the mass must be finite and > 0, got ", mass));
@@ -201,13 +222,30 @@ MatrixXcd LinearisedModel::uncoupled_receptance(Complex s) const {
   return h;
 }
 
+MatrixXcd LinearisedModel::uncoupled_receptance(Complex s, const std::vector<ResidualSeries>& series) const {
+  if (static_cast<Index>(series.size()) != bodies_.count())
+    throw InputError(
+        log::cat("linearised model: ", series.size(), " residual series for ", bodies_.count(), " bodies"));
+  MatrixXcd h = uncoupled_receptance(s);
+  for (Index b = 0; b < bodies_.count(); ++b) {
+    const ResidualSeries& r = series[b];
+    if (r.first_order.size() == 0) continue;
+    h.block(output_offset(b), load_offset(b), r.first_order.rows(), r.first_order.cols()) +=
+        s * r.first_order + s * s * r.second_order;
+  }
+  return h;
+}
+
 MatrixXcd LinearisedModel::characteristic(Complex s) const {
   return MatrixXcd::Identity(contact_count(), contact_count()) -
          observe_.transpose().cast<Complex>() * uncoupled_receptance(s) * drive_.cast<Complex>();
 }
 
 MatrixXcd LinearisedModel::coupled_receptance(Complex s) const {
-  const MatrixXcd h = uncoupled_receptance(s);
+  return coupled_receptance(uncoupled_receptance(s));
+}
+
+MatrixXcd LinearisedModel::coupled_receptance(const MatrixXcd& h) const {
   const MatrixXcd hp = h * drive_.cast<Complex>(), qh = observe_.transpose().cast<Complex>() * h;
   const MatrixXcd f = MatrixXcd::Identity(contact_count(), contact_count()) - observe_.transpose() * hp;
   return h + hp * f.partialPivLu().solve(qh);  // (6.147)

@@ -40,6 +40,20 @@ std::vector<LinearContactPoint> wheelset_track_contacts(const WheelsetTrackModel
                                                         const std::vector<contact::Side>& sides = {
                                                             contact::Side::left, contact::Side::right});
 
+// A body's residual flexibility beyond the quasi-static R_b, for receptances (docs/formulation.md eq. 5.7):
+// R_b(s) = R_b + s R₁ + s² R₂ on its outputs and loads. The time-domain model, its roots and its response
+// keep R_b alone (they have no ḟ, f̈ to carry the rest).
+struct ResidualSeries {
+  MatrixXd first_order, second_order;  // R₁ (ny × nl, m s/N), R₂ (m s²/N); empty: none
+};
+
+// The three bodies' series of the wheelset/track model (the rails' in the model frame, T R Tᵀ as their R,
+// eq. 6.131), from their static corrections. InputError naming the body whose correction has none (made by
+// truncation to another mode count, or before static schema version 4).
+std::vector<ResidualSeries> wheelset_track_residual_series(const ModalBodyData& wheelset,
+                                                           const ModalBodyData& rail,
+                                                           const contact::WheelsetQuasiStaticState& state);
+
 // The P2 check's wheel (the reference study's single-degree-of-freedom sanity case): a rigid mass M that
 // moves along the contact normal n alone, as one mass-normalised coordinate q = √M u (M = 1, no stiffness,
 // load and output rows n/√M).
@@ -86,10 +100,14 @@ class LinearisedModel {
 
   // Body b alone, its static correction included (6.145): H_b(s) = Y_b (s²M + sC + K)⁻¹ B_b + R_b.
   MatrixXcd body_receptance(Index b, Complex s) const;
-  // All bodies, uncoupled: blockdiag_b H_b(s) over the stacked displacement outputs and loads.
+  // All bodies, uncoupled: blockdiag_b H_b(s) over the stacked displacement outputs and loads; with one
+  // series per body, each H_b(s) + s R₁ + s² R₂ (6.145a).
   MatrixXcd uncoupled_receptance(Complex s) const;
-  // The coupled system's (6.147): H + H P F(s)⁻¹ Qᵀ H, stacked like uncoupled_receptance.
+  MatrixXcd uncoupled_receptance(Complex s, const std::vector<ResidualSeries>& series) const;
+  // The coupled system's (6.147): H + H P F(s)⁻¹ Qᵀ H, stacked like uncoupled_receptance, from the bodies'
+  // receptances at s or from given ones (those with the series).
   MatrixXcd coupled_receptance(Complex s) const;
+  MatrixXcd coupled_receptance(const MatrixXcd& uncoupled) const;
   // F(s) = I − Qᵀ H(s) P (6.146), nc × nc, from the receptances (the expansion() gives the same).
   MatrixXcd characteristic(Complex s) const;
   // F(s) as the bodies' pole expansion (6.148).

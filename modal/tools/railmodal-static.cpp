@@ -15,7 +15,9 @@
 // from this FE artifact (its SHA-256 among their inputs). A speed above the
 // model's lowest critical speed is refused unless --allow-supercritical. A model
 // with zero-frequency rigid-body modes (the wheelset's spin, a free body; eq. 2.7d) gets the inertia-relief
-// correction: both terms bordered by those fields (eq. 5.5).
+// correction: both terms bordered by those fields (eq. 5.5). For receptances it adds the series
+// R(s) ≈ R + s R₁ + s² R₂ at the contact DOFs (eq. 5.7): the discarded modes' own damping and inertia,
+// from the residual fields (the stored shapes of the m modes, read whole).
 // Writes railmodal.static (docs/artifacts.md).
 #include <string>
 
@@ -74,6 +76,9 @@ int main(int argc, char** argv) {
     railmodal::modal::require_modes_of(modes_path, fe_path);
     const railmodal::modal::FeModel fe = railmodal::modal::read_fe_model(fe_path);
     const railmodal::modal::ReducedModel model = railmodal::modal::read_reduced_model(modes_path, modes);
+    // The m modes' shapes at every DOF, for the residual fields of the series (eq. 5.8).
+    const Eigen::MatrixXd shapes =
+        railmodal::modal::open_modes_artifact(modes_path).read_columns("shapes", 0, modes);
 
     // The speed against the critical speeds of the undamped model (the inertia of K + Kw − V²A, see
     // modal/critical_speed.hpp): above the lowest one the steady state the correction stands for is no
@@ -98,19 +103,20 @@ int main(int argc, char** argv) {
       railmodal::log::warn(at, "; computing the correction as asked (--allow-supercritical)");
     }
 
-    // 3. R = K_eq⁻¹B − Φ K̃⁻¹ ΦᵀB at the loaded and output DOFs (eq. 5.1).
+    // 3. R = K_eq⁻¹B − Φ K̃⁻¹ ΦᵀB at the loaded and output DOFs (eq. 5.1), and its series in s (eq. 5.7).
     const railmodal::modal::StaticCorrection correction =
-        railmodal::modal::static_correction(fe, model, speed);
+        railmodal::modal::static_correction(fe, model, speed, &shapes);
 
     // 4. Write the artifact.
     auto out = tool.create_artifact(out_path, railmodal::modal::kStaticSchema,
                                     railmodal::modal::kStaticSchemaVersion, {fe_path, modes_path});
     railmodal::modal::write_static_correction(correction, out);
     out.commit();
-    railmodal::log::info("wrote ", out_path, ": ", modes, " modes at ", speed, " m/s, diagonal of R_cc ",
-                         diagonal(correction.contact), " m/N of (K_eq^-1)_cc ",
-                         diagonal(correction.full_contact), " m/N; identity error ",
-                         correction.identity_error, ", static solve residual ",
-                         correction.static_solve_residual);
+    railmodal::log::info(
+        "wrote ", out_path, ": ", modes, " modes at ", speed, " m/s, diagonal of R_cc ",
+        diagonal(correction.contact), " m/N of (K_eq^-1)_cc ", diagonal(correction.full_contact),
+        " m/N; identity error ", correction.identity_error, ", static solve residual ",
+        correction.static_solve_residual, "; diagonal of R_1 ", diagonal(correction.first_order),
+        " m s/N, of R_2 ", diagonal(correction.second_order), " m s^2/N");
   });
 }

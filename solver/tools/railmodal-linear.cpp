@@ -14,9 +14,11 @@
 //   μ times the normal force's deviation, opposing the steady slip that the angle of attack gives) and
 //   couples the three modal bodies through them. `receptance`: the point and cross receptances at the
 //   contact nodes of the wheelset alone, of the track alone and of the coupled system, by the low-rank
-//   formula (CSV). `stability`: every coupled eigenvalue up to a frequency, with its growth rate and the
-//   bodies' energy shares, at one speed or a sweep (CSV). `response`: the analytic response of the contact
-//   forces to the rails' roughness (railmodal.linear_response, docs/artifacts.md).
+//   formula (CSV), with the static corrections' series R + s R₁ + s² R₂ by default (eq. 5.7; the roots,
+//   the response and the --check-frequencies comparison keep R alone, as the time-domain model). `stability`:
+//   every coupled eigenvalue up to a frequency, with its growth rate and the bodies' energy shares, at one
+//   speed or a sweep (CSV). `response`: the analytic response of the contact forces to the rails' roughness
+//   (railmodal.linear_response, docs/artifacts.md).
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -49,6 +51,7 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 struct Options {
   std::string scenario_file, output_file, contacts = "both";
+  std::string residual = "second-order";  // receptance: the static corrections' series (eq. 5.7) or R alone
   double attack_angle = 0.0;
   double friction = -1.0;  // μ; < 0: the scenario's
   // receptance
@@ -77,7 +80,12 @@ Bodies bodies_at(const solver::WheelsetTrackScenario& scenario, double speed, co
   for (solver::ModalBodyData* body : {&b.wheelset, &b.rail}) {
     modal::ReducedModel& m = body->model;
     if (o.without_modal_damping) m.zeta.setZero();
-    if (o.stiffness_damping > 0.0) m.Cw += o.stiffness_damping * modal::modal_stiffness(m, speed);
+    if (o.stiffness_damping > 0.0) {
+      m.Cw += o.stiffness_damping * modal::modal_stiffness(m, speed);
+      // The discarded modes share it: the residual's series follows (eq. 5.9).
+      if (body->correction && body->correction->has_series())
+        body->correction = modal::with_stiffness_damping(*body->correction, o.stiffness_damping);
+    }
     // A sweep speed other than the corrections' own: the residual flexibility of the scenario's speed is used
     // (the truncated modes' static flexibility, hardly speed-dependent far below the critical speed).
     if (body->correction && speed != scenario.speed) body->correction->speed = speed;
@@ -148,7 +156,7 @@ std::vector<Column> receptance_columns(const solver::LinearisedModel& m,
 }
 
 // (6.147) against a direct dense solve of the assembled system (6.144) at each check frequency: the largest
-// entry's difference over the largest entry, logged.
+// entry's difference over the largest entry, logged. Both with R alone (the assembled system's feedthrough).
 void check_against_assembled(const solver::LinearisedModel& model, const std::vector<double>& frequencies) {
   if (frequencies.empty()) return;
   log::Stopwatch clock;
@@ -172,6 +180,10 @@ void run_receptance(StageTool& tool, const Options& o) {
   const auto state = solver::scenario_quasi_static_state(scenario);
   const Linearised l = linearise(scenario, state, scenario.speed, o, inputs);
   const std::vector<Column> columns = receptance_columns(*l.model, *l.track);
+  const std::vector<solver::ResidualSeries> series =
+      o.residual == "second-order"
+          ? solver::wheelset_track_residual_series(l.bodies.wheelset, l.bodies.rail, state)
+          : std::vector<solver::ResidualSeries>();
 
   // 2. The receptances on the grid, from the bodies' pole expansions and the low-rank formula (6.145–6.147).
   const long count = std::lround(o.receptance_max / o.frequency_step);
@@ -180,8 +192,9 @@ void run_receptance(StageTool& tool, const Options& o) {
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < count; ++i) {
     const Complex s(0.0, kTwoPi * o.frequency_step * static_cast<double>(i + 1));
-    const Eigen::MatrixXcd uncoupled = l.model->uncoupled_receptance(s),
-                           coupled = l.model->coupled_receptance(s);
+    const Eigen::MatrixXcd uncoupled =
+        series.empty() ? l.model->uncoupled_receptance(s) : l.model->uncoupled_receptance(s, series);
+    const Eigen::MatrixXcd coupled = l.model->coupled_receptance(uncoupled);
     for (size_t c = 0; c < columns.size(); ++c)
       values(i, static_cast<Eigen::Index>(c)) =
           (columns[c].coupled ? coupled : uncoupled)(columns[c].output, columns[c].load);
@@ -203,7 +216,8 @@ void run_receptance(StageTool& tool, const Options& o) {
   });
   log::info("wrote ", o.output_file, ": ", count, " frequencies to ", o.receptance_max, " Hz, ",
             l.bodies.wheelset.model.mode_count(), " wheelset + 2 x ", l.bodies.rail.model.mode_count(),
-            " rail modes; set-up ", l.model->setup_seconds(), " s, receptances ", seconds, " s");
+            " rail modes, residual flexibility ", o.residual, "; set-up ", l.model->setup_seconds(),
+            " s, receptances ", seconds, " s");
 }
 
 // The P2 check (6.158a): a rigid wheel of mass M along the left contact's normal on the left rail through the
@@ -438,6 +452,12 @@ int main(int argc, char** argv) {
       app.add_subcommand("receptance", "point and cross receptances at the contact nodes (CSV)");
   common(receptance);
   damping(receptance);
+  receptance
+      ->add_option(
+          "--residual", o.residual,
+          "second-order (default: R + s R1 + s^2 R2, the discarded modes' damping and inertia, eq. 5.7) "
+          "or quasi-static (R alone, as the time-domain model)")
+      ->check(CLI::IsMember({"second-order", "quasi-static"}));
   receptance->add_option("--frequency-max", o.receptance_max, "highest frequency (Hz)")
       ->check(checks::positive());
   receptance->add_option("--frequency-step", o.frequency_step, "frequency resolution (Hz)")

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 
 #include "common/error.hpp"
@@ -134,6 +135,110 @@ TEST(StaticCorrection, FiftyModesPlusCorrectionReproducePhysicalStatics) {
   // 50 modes reach ~2.6 kHz; the missing static flexibility is a visible offset.
   EXPECT_GT(std::abs(modal_offset), 1e-3);
   EXPECT_LT(modal_offset, 0.0);  // the modes alone are too stiff
+}
+
+// ---------------------------------------------------------------- the residual's series in s (eq. 5.7)
+
+// R(s) = (Z(s)⁻¹B)_c − Φ_c Z̃(s)⁻¹ Φ_cᵀ with Z(s) = K_eq + s C_eq + s² M, by dense complex LUs: what the
+// series R₀ + s R₁ + s² R₂ approximates, computed without it.
+Eigen::MatrixXcd exact_residual(const FeModel& fe, const ReducedModel& model, double speed,
+                                std::complex<double> s) {
+  const Eigen::MatrixXcd z =
+      (Eigen::MatrixXd(equivalent_stiffness(fe, speed)).cast<std::complex<double>>() +
+       s * Eigen::MatrixXd(equivalent_damping(fe, speed)) + s * s * Eigen::MatrixXd(fe.M))
+          .eval();
+  const Eigen::MatrixXcd physical =
+      z.partialPivLu().solve(unit_columns(fe.dof_count(), fe.contact_dofs).cast<std::complex<double>>());
+  Eigen::MatrixXcd z_modal =
+      modal_stiffness(model, speed).cast<std::complex<double>>() + s * modal_equivalent_damping(model, speed);
+  z_modal.diagonal().array() += s * s;
+  const Eigen::MatrixXcd phi_c = model.contact_rows.cast<std::complex<double>>();
+  return physical(fe.contact_dofs, Eigen::all) - phi_c * z_modal.partialPivLu().solve(phi_c.transpose());
+}
+
+Eigen::MatrixXcd series(const StaticCorrection& r, std::complex<double> s) {
+  return r.contact.cast<std::complex<double>>() + s * r.first_order + s * s * r.second_order;
+}
+
+// At V = 0 without damping R(s) = Σ_{r>m} φ_r φ_rᵀ / (ω_r² + s²): R₁ = 0 and R₂ = −Σ_{r>m} φ_r(c)² / ω_r⁴.
+TEST(StaticCorrectionSeries, IsTheSpectralTailAtRest) {
+  const Demonstrator& d = demonstrator();
+  FeModel undamped = d.fe;
+  undamped.Cw.setZero();
+  const ReducedModel all = project(undamped, d.modes, Eigen::VectorXd::Zero(undamped.dof_count()));
+  const Eigen::Index m = 50;
+  const Eigen::MatrixXd shapes = d.modes.shapes.leftCols(m);
+  const StaticCorrection r = static_correction(undamped, all.leading(m), 0.0, &shapes);
+  const Eigen::RowVectorXd phi_c = all.contact_rows;
+  double tail = 0.0;
+  for (Eigen::Index j = m; j < phi_c.size(); ++j) tail += phi_c(j) * phi_c(j) / std::pow(d.modes.omega(j), 4);
+  std::printf("[measured] R2 = %.6e m s^2/N, spectral tail %.6e; |R1| = %.1e\n", r.second_order(0, 0), -tail,
+              std::abs(r.first_order(0, 0)));
+  // The tail's terms fall as ω_r⁻⁴ from the 51st mode: round-off of three solves against it, ~1e-9.
+  EXPECT_NEAR(r.second_order(0, 0), -tail, 1e-8 * tail);
+  EXPECT_LT(std::abs(r.first_order(0, 0)), 1e-8 * tail * d.modes.omega(m));
+}
+
+// With damping and at speed (non-symmetric K_eq, gyroscopic C_eq) the discarded modes also couple to the kept
+// ones through C_eq and K_eq's skew part, which the series (the discarded modes' own dynamics) leaves out:
+// it is not R(s)'s Taylor expansion, but it must still take most of R(s)'s frequency dependence that R₀
+// alone misses (O(s) from the bed's damping, O(s²) from the inertia).
+TEST(StaticCorrectionSeries, TakesMostOfTheResidualsFrequencyDependenceAtSpeed) {
+  const Demonstrator& d = demonstrator();
+  const Eigen::Index m = 50;
+  const ReducedModel fifty = d.reduced.leading(m);
+  const Eigen::MatrixXd shapes = d.modes.shapes.leftCols(m);
+  const StaticCorrection r = static_correction(d.fe, fifty, kSpeed, &shapes);
+  const double first_truncated = d.modes.omega(m);
+  for (const double fraction : {0.5, 0.25, 0.125}) {
+    const std::complex<double> s(0.0, fraction * first_truncated);
+    const Eigen::MatrixXcd exact = exact_residual(d.fe, fifty, kSpeed, s);
+    const double error = (series(r, s) - exact).norm() / exact.norm();
+    const double quasi_static = (r.contact.cast<std::complex<double>>() - exact).norm() / exact.norm();
+    std::printf("[measured] ω = %.4f ω_{m+1}: series error %.3e, R0 alone %.3e\n", fraction, error,
+                quasi_static);
+    // Measured: a sixth of R₀'s error at ω_{m+1}/2, a twentieth and a sixtieth below. A fifth is demanded:
+    // at ω_{m+1}/2 the tail's next term, (ω/ω_{m+1})² of the last kept one, is still a quarter of it.
+    EXPECT_LT(error, 0.2 * quasi_static);
+  }
+}
+
+// β K_eq added to the physical damping and β K̃ to the modes' give what eq. 5.9 makes of the series.
+TEST(StaticCorrectionSeries, StiffnessDampingFollowsFromTheSeries) {
+  const Demonstrator& d = demonstrator();
+  const double beta = 1e-4;  // s; ω β ~ 1 near 1.6 kHz, so every term of eq. 5.9 counts
+  const ReducedModel fifty = d.reduced.leading(50);
+  const Eigen::MatrixXd shapes = d.modes.shapes.leftCols(50);
+  FeModel damped_fe = d.fe;
+  damped_fe.Cw += beta * equivalent_stiffness(d.fe, kSpeed);
+  ReducedModel damped_modes = fifty;
+  damped_modes.Cw += beta * modal_stiffness(fifty, kSpeed);
+  const StaticCorrection direct = static_correction(damped_fe, damped_modes, kSpeed, &shapes);
+  const StaticCorrection derived =
+      with_stiffness_damping(static_correction(d.fe, fifty, kSpeed, &shapes), beta);
+  // Round-off of the solves with K_eq (cond ~1e8).
+  EXPECT_LT(std::abs(derived.first_order(0, 0) - direct.first_order(0, 0)),
+            1e-8 * std::abs(direct.first_order(0, 0)));
+  EXPECT_LT(std::abs(derived.second_order(0, 0) - direct.second_order(0, 0)),
+            1e-8 * std::abs(direct.second_order(0, 0)));
+  EXPECT_THROW(with_stiffness_damping(direct, std::nan("")), InputError);
+  EXPECT_THROW(with_stiffness_damping(direct, -1.0), InputError);
+  EXPECT_THROW(with_stiffness_damping(static_correction(d.fe, fifty, kSpeed), beta),
+               InputError);  // no series
+}
+
+// Truncation (eq. 5.3) needs no shapes, the series does (eq. 5.8): cut to another m it is dropped, at its own
+// m it is kept.
+TEST(StaticCorrectionSeries, TruncationKeepsTheSeriesOnlyAtItsOwnModeCount) {
+  const Demonstrator& d = demonstrator();
+  const Eigen::MatrixXd shapes = d.modes.shapes.leftCols(50);
+  const StaticCorrection fifty = static_correction(d.fe, d.reduced.leading(50), kSpeed, &shapes);
+  ASSERT_TRUE(fifty.has_series());
+  EXPECT_FALSE(truncated_correction(fifty, d.reduced.leading(30), kSpeed).has_series());
+  const StaticCorrection same = truncated_correction(fifty, d.reduced.leading(50), kSpeed);
+  ASSERT_TRUE(same.has_series());
+  EXPECT_EQ(same.second_order, fifty.second_order);
+  EXPECT_THROW(static_correction(d.fe, d.reduced.leading(30), kSpeed, &shapes), InputError);  // 50 shapes
 }
 
 TEST(StaticCorrection, RejectsModesOfAnotherModel) {

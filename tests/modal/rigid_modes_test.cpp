@@ -430,5 +430,36 @@ TEST(RigidModes, AFreeBaseWithProjectedSpringsIsTheAttachedBase) {
   std::filesystem::remove(file);
 }
 
+// The residual's series (eq. 5.7) with a zero-frequency field: the bordered solves (eq. 5.5) hold the
+// spin-like rotation out, so at V = 0 without damping R₂ is the elastic modes' tail −Σ_{r>m} φ_r φ_rᵀ / ω_r⁴
+// (the spin, kept among the m, has no part in it), R₁ = 0, and both vanish with every mode kept.
+TEST(RigidModes, TheResidualSeriesOfASuspendedCubeIsItsElasticTail) {
+  const SuspendedCube s = suspended_cube();
+  const FeModel& fe = s.fe;
+  const Eigen::Index n = fe.dof_count(), m = 40;
+  const Sparse stiffness = base_stiffness(fe, ModalBase::attached);
+  Solved attached{DenseEigensolver{}.lowest_modes(stiffness, fe.M, lowest(n)), {}};
+  separate_rigid_modes(stiffness, fe.M, rigid_body_fields(fe), attached.pairs);
+  attached.quality = mode_quality(stiffness, fe.M, attached.pairs, rigid_body_fields(fe));
+  ASSERT_EQ(attached.quality.rigid_count, 1);
+  ReducedModel model = project(fe, attached.pairs, Eigen::VectorXd::Zero(n));
+  model.rigid = attached.quality.rigid;
+  const Eigen::MatrixXd shapes = attached.pairs.shapes.leftCols(m);
+  const StaticCorrection truncated = static_correction(fe, model.leading(m), 0.0, &shapes);
+  Eigen::MatrixXd tail = Eigen::MatrixXd::Zero(fe.contact_dofs.size(), fe.contact_dofs.size());
+  for (Eigen::Index r = m; r < n; ++r) {
+    const Eigen::VectorXd phi = model.contact_rows.col(r);
+    tail -= phi * phi.transpose() / std::pow(attached.pairs.omega(r), 4);
+  }
+  std::printf("[measured] suspended cube, %ld of %ld modes: |R2 - tail| / |tail| = %.2e, |R1| = %.1e\n",
+              static_cast<long>(m), static_cast<long>(n),
+              (truncated.second_order - tail).norm() / tail.norm(), truncated.first_order.norm());
+  // Round-off of three bordered solves (cond ~1e8) against a tail whose terms fall as ω⁻⁴.
+  EXPECT_LT((truncated.second_order - tail).norm(), 1e-8 * tail.norm());
+  EXPECT_EQ(truncated.first_order.norm(), 0.0);  // no damping, no V: no load for X₁, exactly
+  const StaticCorrection all = static_correction(fe, model, 0.0, &attached.pairs.shapes);
+  EXPECT_LT(all.second_order.norm(), 1e-8 * tail.norm());
+}
+
 }  // namespace
 }  // namespace railmodal::modal

@@ -105,6 +105,46 @@ TEST(LinearisedModel, ReceptancesEqualTheAssembledSystemsDirectSolve) {
   }
 }
 
+// The static corrections' series (6.145a): at a real s = σ, R + σR₁ + σ²R₂ is itself a real static
+// correction, so the model built with it as R is an independent reference for the coupled receptance with
+// the series (its assembled system's direct solve), the rails' frame transformation (eq. 6.131) included.
+TEST(LinearisedModel, ResidualSeriesEntersTheReceptancesAsItsValueAtS) {
+  ModalBodyData w = wheelset(), r = rail();
+  // Not multiples of R, and not symmetric: a transposition or a frame mix-up shows.
+  const auto give_series = [](modal::StaticCorrection& c, double tau, double omega) {
+    const Eigen::Index n = c.contact.rows();
+    c.first_order = tau * c.contact;
+    c.first_order(0, n - 1) = 0.3 * tau * c.contact(0, 0);
+    c.second_order = -c.contact / (omega * omega);
+    c.second_order(n - 1, 1) = 0.2 * c.second_order(0, 0);
+  };
+  give_series(*w.correction, 2e-5, 2.0 * kPi * 4000.0);
+  give_series(*r.correction, 3e-5, 2.0 * kPi * 6000.0);
+  const WheelsetTrackModel track(w, r, centred_state(), kSpeed);
+  const LinearisedModel model(track.bodies(), wheelset_track_contacts(track, centred_state(), {0.4, 5e-3}));
+  const std::vector<ResidualSeries> series = wheelset_track_residual_series(w, r, centred_state());
+  for (const double sigma : {-2.0 * kPi * 300.0, 2.0 * kPi * 1500.0}) {
+    ModalBodyData w_at = w, r_at = r;
+    for (modal::StaticCorrection* c : {&*w_at.correction, &*r_at.correction})
+      c->contact += sigma * c->first_order + sigma * sigma * c->second_order;
+    const WheelsetTrackModel track_at(w_at, r_at, centred_state(), kSpeed);
+    const LinearisedModel model_at(track_at.bodies(),
+                                   wheelset_track_contacts(track_at, centred_state(), {0.4, 5e-3}));
+    const Complex s(sigma, 0.0);
+    const MatrixXcd uncoupled = model.uncoupled_receptance(s, series);
+    // The same sums in another order (measured ~1e-16), and a dense solve of another system (measured
+    // ~1e-14).
+    EXPECT_LT(relative(uncoupled, model_at.uncoupled_receptance(s)), 1e-13) << sigma;
+    EXPECT_LT(relative(model.coupled_receptance(uncoupled), model_at.assembled().receptance(s)), 1e-11)
+        << sigma;
+    EXPECT_GT(relative(model.coupled_receptance(s), model_at.assembled().receptance(s)), 1e-4);  // it counts
+  }
+  ModalBodyData truncated = r;
+  truncated.correction->first_order.resize(0, 0);
+  EXPECT_THROW(wheelset_track_residual_series(w, truncated, centred_state()), InputError);
+  EXPECT_THROW(model.uncoupled_receptance(Complex(0.0, 1.0), {series[0]}), InputError);
+}
+
 // Every Aberth root against the dense eigenvalues of the assembled state matrix, both ways.
 void expect_same_spectrum(const Linearised& l, const RationalRoots& roots) {
   const double balance = std::sqrt(l.assembled.stiffness.norm());
