@@ -3,6 +3,7 @@
 #include <Eigen/UmfPackSupport>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,14 +80,18 @@ void subtract_modal_flexibility(const ReducedModel& model, double speed, const M
       correction.full_contact.norm();
 }
 
-bool exactly_symmetric(const SparseMatrix& a) {
-  return SparseMatrix(a - SparseMatrix(a.transpose())).norm() == 0.0;
+// Symmetric but for round-off: the paper wheelset's K + Kw − V²A differs from its transpose by 1e-16 of its
+// norm (the assembly's summation order), the rail's V Kcw by 6.5e-8.
+bool symmetric_to_round_off(const SparseMatrix& a) {
+  return SparseMatrix(a - SparseMatrix(a.transpose())).norm() <= 1e-13 * a.norm();
 }
 
 // The series of eqs. 5.7–5.8 from the residual fields X̂ = Ĝ B (right) and Ŷ = Ĝᵀ B (left), Ĝ = K_eq⁻¹ − Φ K̃⁻¹
-// Φᵀ: R₁ = −Ŷᵀ C_eq X̂, R₂ = Ŷᵀ C_eq Ĝ C_eq X̂ − Ŷᵀ M X̂. `right` is K_eq⁻¹ B (all DOFs).
+// Φᵀ: R₁ = −Ŷᵀ C_eq X̂, R₂ = Ŷᵀ C_eq Ĝ C_eq X̂ − Ŷᵀ M X̂. `static_displacements` is K_eq⁻¹ B (all DOFs); the
+// factorisation is released before K_eqᵀ's is made, so that the two never coexist (the paper wheelset's: 6–8
+// GB).
 void add_residual_series(const FeModel& fe, const ReducedModel& model, double speed,
-                         const Eigen::MatrixXd& shapes, const StaticFlexibility& flexibility,
+                         const Eigen::MatrixXd& shapes, std::optional<StaticFlexibility>& flexibility,
                          const ModalFlexibility& modal, const Eigen::MatrixXd& static_displacements,
                          StaticCorrection& correction) {
   if (shapes.rows() != fe.dof_count() || shapes.cols() != model.mode_count())
@@ -96,17 +101,20 @@ void add_residual_series(const FeModel& fe, const ReducedModel& model, double sp
   // The residual fields: the physical flexibility less the modes' (eq. 5.1 at every DOF). Their
   // subtraction loses only what R₀'s does; a series in s of K_eq⁻¹ itself would lose (ω_m/ω_1)⁴.
   const Eigen::MatrixXd right = static_displacements - shapes * modal.solve(phi_c_t);
-  const SparseMatrix k_eq = equivalent_stiffness(fe, speed);
+  const SparseMatrix damping = equivalent_damping(fe, speed);
+  const Eigen::MatrixXd damped = damping * right;
+  const Eigen::MatrixXd residual_of_damped =
+      flexibility->solve(damped).displacements - shapes * modal.solve(shapes.transpose() * damped);
   Eigen::MatrixXd left = right;
-  if (!exactly_symmetric(k_eq)) {
+  if (!symmetric_to_round_off(equivalent_stiffness(fe, speed))) {
+    flexibility.reset();
     const StaticFlexibility transposed(fe, speed, true);
     left = transposed.solve(unit_columns(fe.dof_count(), fe.contact_dofs)).displacements -
            shapes * modal.solve_transposed(phi_c_t);
   }
-  const SparseMatrix damping = equivalent_damping(fe, speed);
-  const Eigen::MatrixXd damped = damping * right;
-  const Eigen::MatrixXd residual_of_damped =
-      flexibility.solve(damped).displacements - shapes * modal.solve(shapes.transpose() * damped);
+  // Ĝ K_eq Ĝ = Ĝ (eq. 5.9) holds for the true left fields only: a check of them and of the subtraction.
+  const Eigen::MatrixXd stiffness_form = left.transpose() * (equivalent_stiffness(fe, speed) * right);
+  correction.series_identity_error = (stiffness_form - correction.contact).norm() / correction.contact.norm();
   correction.first_order = -left.transpose() * damped;
   correction.second_order =
       left.transpose() * (damping * residual_of_damped) - left.transpose() * (fe.M * right);
@@ -197,8 +205,8 @@ StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model,
   }
   // Physical static flexibility, eq. 5.1 first term: K_eq⁻¹ B at the contact and output rows.
   StaticCorrection correction;
-  const StaticFlexibility flexibility(fe, speed);
-  const StaticSolution solution = flexibility.solve(unit_columns(fe.dof_count(), fe.contact_dofs));
+  std::optional<StaticFlexibility> flexibility(std::in_place, fe, speed);
+  const StaticSolution solution = flexibility->solve(unit_columns(fe.dof_count(), fe.contact_dofs));
   correction.static_solve_residual = solution.relative_residual;
   correction.full_contact = solution.displacements(fe.contact_dofs, Eigen::all);
   correction.full_output = solution.displacements(fe.output_dofs, Eigen::all);
@@ -254,6 +262,7 @@ void write_static_correction(const StaticCorrection& correction, io::ArtifactWri
   if (correction.has_series()) {
     writer.write("residual_series/first_order", correction.first_order, "m s/N");
     writer.write("residual_series/second_order", correction.second_order, "m s^2/N");
+    writer.set_attribute("residual_series", "identity_relative_error", correction.series_identity_error);
   }
   writer.set_attribute("", "speed", correction.speed);
   writer.set_attribute("", "modes", static_cast<long long>(correction.modes));
@@ -287,6 +296,12 @@ StaticCorrection read_static_correction(const std::filesystem::path& path) {
   if (reader.has("residual_series/first_order")) {
     correction.first_order = reader.read_matrix("residual_series/first_order", n_c, n_c);
     correction.second_order = reader.read_matrix("residual_series/second_order", n_c, n_c);
+    const auto error = reader.numeric_attribute("residual_series", "identity_relative_error");
+    if (!error)
+      throw InputError("file '" + path.string() +
+                       "': missing attribute 'identity_relative_error' of "
+                       "group 'residual_series'");
+    correction.series_identity_error = *error;
   }
   return correction;
 }

@@ -46,6 +46,8 @@ struct StaticCorrection {
   // without the mode shapes, by truncation (eq. 5.3 needs no shapes, eq. 5.8 does) or from a version 2 or 3
   // file.
   Eigen::MatrixXd first_order, second_order;
+  // ‖Ŷᵀ K_eq X̂ − R_cc‖ / ‖R_cc‖ (Ĝ K_eq Ĝ = Ĝ, eq. 5.9): the left and right residual fields' check.
+  double series_identity_error = 0.0;
   bool has_series() const { return first_order.size() > 0; }
   // ‖Φ_c K̃⁻¹ Φ_cᵀ + R_cc − (K_eq⁻¹B)_c‖ / ‖(K_eq⁻¹B)_c‖ (eq. 5.2, Frobenius).
   double identity_error = 0.0;

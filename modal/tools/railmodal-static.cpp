@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
         diagonal(correction.contact), " m/N of (K_eq^-1)_cc ", diagonal(correction.full_contact),
         " m/N; identity error ", correction.identity_error, ", static solve residual ",
         correction.static_solve_residual, "; diagonal of R_1 ", diagonal(correction.first_order),
-        " m s/N, of R_2 ", diagonal(correction.second_order), " m s^2/N");
+        " m s/N, of R_2 ", diagonal(correction.second_order), " m s^2/N (identity error ",
+        correction.series_identity_error, ")");
   });
 }

@@ -189,6 +189,10 @@ TEST(StaticCorrectionSeries, TakesMostOfTheResidualsFrequencyDependenceAtSpeed) 
   const ReducedModel fifty = d.reduced.leading(m);
   const Eigen::MatrixXd shapes = d.modes.shapes.leftCols(m);
   const StaticCorrection r = static_correction(d.fe, fifty, kSpeed, &shapes);
+  // The left residual fields (K_eq is not symmetric at speed: V Kcw) meet Ĝ K_eq Ĝ = Ĝ to round-off of
+  // solves with cond ~1e8 (measured 8.7e-13); the right fields in their place miss it by 8.5e-7 (measured).
+  std::printf("[measured] series identity error %.2e\n", r.series_identity_error);
+  EXPECT_LT(r.series_identity_error, 1e-8);
   const double first_truncated = d.modes.omega(m);
   for (const double fraction : {0.5, 0.25, 0.125}) {
     const std::complex<double> s(0.0, fraction * first_truncated);
