@@ -96,7 +96,7 @@ auto feedthrough_block(MatrixXd& d, const CoupledBodies& bodies, Index b, Index 
 }  // namespace
 
 CoupledBases::CoupledBases(const CoupledBodies& bodies, const DecoupledOptions& options) {
-  Stopwatch clock;
+  log::Stopwatch clock;
   parts_ = bodies.linear_parts();
   for (const SecondOrderSystem* part : parts_) bases_.push_back(decoupled_basis(*part, options));
   seconds_ = clock.lap();
@@ -121,7 +121,7 @@ nlohmann::json CoupledBases::diagnostics() const {
 CoupledResult integrate_coupled_decoupled(const CoupledBodies& bodies, const CoupledBases& bases,
                                           StepLoad& load, const TimeGrid& grid, LoadHold hold,
                                           const InitialStates& initial) {
-  Stopwatch clock;
+  log::Stopwatch clock;
   // 1. Grid, initial states, one stepper per body on its (shared) basis, the feedthroughs (4.47).
   const OutputGrid out = output_grid(grid, decoupled_scheme);
   const Index k_out = steps_per_output(grid, decoupled_scheme);
@@ -241,7 +241,7 @@ std::vector<NewmarkPart> newmark_parts(const CoupledBodies& bodies, double h,
 // y = y_free + D f, then a = a_free + S^-1 B f and the correctors.
 CoupledResult integrate_coupled_newmark(const CoupledBodies& bodies, StepLoad& load, const TimeGrid& grid,
                                         const InitialStates& initial) {
-  Stopwatch clock;
+  log::Stopwatch clock;
   // 1. Grid, states, effective matrices per linear part (4.53) and the feedthrough (4.55).
   const OutputGrid out = output_grid(grid, newmark_scheme);
   const Index k_out = steps_per_output(grid, newmark_scheme);
@@ -392,7 +392,7 @@ class CoupledFirstOrderForm final : public FirstOrderProblem {
 CoupledResult integrate_coupled_dormand_prince(const CoupledBodies& bodies, StepLoad& load,
                                                const TimeGrid& grid, const DormandPrinceOptions& options,
                                                const InitialStates& initial) {
-  Stopwatch clock;
+  log::Stopwatch clock;
   const OutputGrid out = output_grid(grid, dormand_prince_scheme);
   CountedStepLoad load_at(load, bodies.load_size());
   CoupledFirstOrderForm problem(bodies, load_at, out.samples);

@@ -1,4 +1,5 @@
 // Decoupled exponential integrator (docs/integrators.md §4.2-§4.4).
+#include "common/log.hpp"
 #include "solver/decoupled_stepper.hpp"
 #include "solver/integration_support.hpp"
 
@@ -12,7 +13,7 @@ const std::string scheme = "decoupled integrator";
 IntegrationResult integrate_decoupled(const SecondOrderSystem& system, const LoadFunction& load,
                                       const TimeGrid& grid, const DecoupledOptions& options,
                                       const InitialState& initial) {
-  Stopwatch clock;
+  log::Stopwatch clock;
   // 1. Grid, initial state, eigenbasis of the state matrix and the stepper.
   const OutputGrid out = output_grid(grid, scheme);
   const Index k_out = steps_per_output(grid, scheme);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/error.hpp"
+#include "common/log.hpp"
 #include "solver/dormand_prince_core.hpp"
 
 namespace railmodal::solver {
@@ -135,7 +136,7 @@ void first_order_derivative(const SecondOrderSystem& system, ConstVectorRef f, C
 }
 
 DormandPrinceRun run_dormand_prince(FirstOrderProblem& problem, VectorXd y0, const OutputGrid& out,
-                                    double step, const DormandPrinceOptions& options, Stopwatch& clock) {
+                                    double step, const DormandPrinceOptions& options, log::Stopwatch& clock) {
   // 1. Tolerances, state and work vectors.
   const double t_final = out.end();
   const Tolerances tol = tolerances(options, t_final);
@@ -229,7 +230,7 @@ DormandPrinceRun run_dormand_prince(FirstOrderProblem& problem, VectorXd y0, con
 IntegrationResult integrate_dormand_prince(const SecondOrderSystem& system, const LoadFunction& load,
                                            const TimeGrid& grid, const DormandPrinceOptions& options,
                                            const InitialState& initial) {
-  Stopwatch clock;
+  log::Stopwatch clock;
   const OutputGrid out = output_grid(grid, scheme);
   CountedLoad load_at(load, system.load_count());
   PrescribedLoadProblem problem(system, load_at, out.samples);

@@ -2,6 +2,7 @@
 // prescribed-load integrator (4.19) and the coupled bodies (4.60). Internal to railmodal_solver.
 #pragma once
 
+#include "common/log.hpp"
 #include "solver/integration_support.hpp"
 
 namespace railmodal::solver {
@@ -34,6 +35,6 @@ struct DormandPrinceRun {
 // `step` > 0: the initial step, else ode45's rule (4.22). Throws InputError on bad tolerances and
 // NumericalError when the step size underflows or the solution becomes non-finite.
 DormandPrinceRun run_dormand_prince(FirstOrderProblem& problem, VectorXd y0, const OutputGrid& out,
-                                    double step, const DormandPrinceOptions& options, Stopwatch& clock);
+                                    double step, const DormandPrinceOptions& options, log::Stopwatch& clock);
 
 }  // namespace railmodal::solver

@@ -85,11 +85,4 @@ void set_counters(IntegrationResult& result, long steps, long load_evaluations, 
   result.stepping_seconds = stepping_seconds;
 }
 
-double Stopwatch::lap() {
-  const auto now = std::chrono::steady_clock::now();
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  start_ = now;
-  return elapsed;
-}
-
 }  // namespace railmodal::solver

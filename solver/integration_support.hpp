@@ -3,7 +3,6 @@
 // timing. Internal to railmodal_solver.
 #pragma once
 
-#include <chrono>
 #include <string>
 
 #include "solver/integrators.hpp"
@@ -70,14 +69,5 @@ class OutputRecorder {
 // The counters and timings of a finished integration (4.25).
 void set_counters(IntegrationResult& result, long steps, long load_evaluations, double setup_seconds,
                   double stepping_seconds);
-
-class Stopwatch {
- public:
-  // Seconds since construction or the previous lap.
-  double lap();
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 }  // namespace railmodal::solver

@@ -146,7 +146,7 @@ LinearisedModel::~LinearisedModel() = default;
 LinearisedModel::LinearisedModel(const CoupledBodies& bodies, std::vector<LinearContactPoint> contacts,
                                  const DecoupledOptions& spectral)
     : bodies_(bodies), contacts_(std::move(contacts)), bases_(bodies, spectral) {
-  Stopwatch clock;
+  log::Stopwatch clock;
   const Index nc = contact_count();
   if (nc == 0) throw InputError("linearised model: no contacts");
   output_offsets_ = {0};
@@ -391,7 +391,7 @@ LinearResponse analytic_response(const LinearisedModel& model, const RationalRoo
                                  const ContactRoughness& roughness, const TimeGrid& grid) {
   if (!(grid.step > 0.0) || !(grid.t_end >= grid.step) || !(grid.output_interval >= 0.0))
     throw InputError("analytic response: the time grid needs step > 0, end ≥ step and output interval ≥ 0");
-  Stopwatch clock;
+  log::Stopwatch clock;
   const PoleExpansion& e = roots.reduced;
   const Index nc = model.contact_count();
   // The roots F⁻¹ has poles at: the non-deflated ones; a conjugate pair once, weight 2 (2 Re) (6.156).

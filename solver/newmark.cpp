@@ -1,4 +1,5 @@
 // Newmark average acceleration (docs/integrators.md §4.5).
+#include "common/log.hpp"
 #include "solver/integration_support.hpp"
 
 namespace railmodal::solver {
@@ -16,7 +17,7 @@ struct NewmarkState {
 
 IntegrationResult integrate_newmark(const SecondOrderSystem& system, const LoadFunction& load,
                                     const TimeGrid& grid, const InitialState& initial) {
-  Stopwatch clock;
+  log::Stopwatch clock;
   // 1. Grid, effective matrix S = M + h/2 C + h^2/4 K factorised once (4.16), block by block (4.16a).
   const OutputGrid out = output_grid(grid, scheme);
   const Index k_out = steps_per_output(grid, scheme);

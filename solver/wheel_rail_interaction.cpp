@@ -51,7 +51,7 @@ InteractionResult simulate_wheel_on_rail(const SecondOrderSystem& rail, Index ve
     throw InputError("wheel/rail interaction: the wheel mass and the preload must be positive");
   const TimeGrid grid{duration, step, step};
   const OutputGrid out = output_grid(grid, "wheel/rail interaction");
-  Stopwatch clock;
+  log::Stopwatch clock;
 
   // 1. The rail's decoupled FOH stepper and its compliance over a step at the contact (6.7).
   const StateSpaceBasis basis = decoupled_basis(rail, DecoupledOptions{});
