@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "common/error.hpp"
@@ -132,12 +133,19 @@ TEST(LinearisedModel, ResidualSeriesEntersTheReceptancesAsItsValueAtS) {
                                    wheelset_track_contacts(track_at, centred_state(), {0.4, 5e-3}));
     const Complex s(sigma, 0.0);
     const MatrixXcd uncoupled = model.uncoupled_receptance(s, series);
-    // The same sums in another order (measured ~1e-16), and a dense solve of another system (measured
-    // ~1e-14).
-    EXPECT_LT(relative(uncoupled, model_at.uncoupled_receptance(s)), 1e-13) << sigma;
-    EXPECT_LT(relative(model.coupled_receptance(uncoupled), model_at.assembled().receptance(s)), 1e-11)
-        << sigma;
-    EXPECT_GT(relative(model.coupled_receptance(s), model_at.assembled().receptance(s)), 1e-4);  // it counts
+    const MatrixXcd direct = model_at.assembled().receptance(s);
+    const double uncoupled_error = relative(uncoupled, model_at.uncoupled_receptance(s)),
+                 coupled_error = relative(model.coupled_receptance(uncoupled), direct),
+                 without = relative(model.coupled_receptance(s), direct);
+    std::printf(
+        "[measured] s = %.0f 1/s: uncoupled %.1e, coupled %.1e against the direct solve; without the "
+        "series %.1e\n",
+        sigma, uncoupled_error, coupled_error, without);
+    // The same sums in another order, and a dense solve of another system: round-off, as (6.147)'s 1e-11
+    // above.
+    EXPECT_LT(uncoupled_error, 1e-13) << sigma;
+    EXPECT_LT(coupled_error, 1e-11) << sigma;
+    EXPECT_GT(without, 1e-4);  // the series counts
   }
   ModalBodyData truncated = r;
   truncated.correction->first_order.resize(0, 0);
