@@ -53,16 +53,18 @@ def eigenvalue_map(root, rows, speed):
 
 
 def tracks(table, speeds, reference, count):
-    """count tracks of (real part, frequency) per speed, started from the eigenvalues of the largest real parts
-    at `reference` and matched outwards to the other speeds by the cost |Δλ| + |λ| |Δs_w| (NaN where a speed
-    has fewer eigenvalues than tracks)."""
+    """count tracks of (real part, frequency) per speed, of the eigenvalues of the largest real parts at
+    `reference`. Every eigenvalue of the table is tracked, matched outwards from `reference` to the other speeds by
+    the cost |Δλ| + |λ| |Δs_w| in one assignment per speed: a close pair moving together (the 395/396 Hz wheelset
+    pair of the paper case, 0.8 Hz apart, moves 5 Hz between 76.7 and 83.3 m/s) then keeps its order, which the
+    chosen tracks alone, matched among themselves, would not. NaN where a speed has fewer eigenvalues."""
     k = speeds.index(reference)
     start = at_speed(table, reference)
-    chosen = np.argsort(start["real_per_s"])[::-1][:count]
-    real = np.full((len(speeds), chosen.size), np.nan)
+    ranked = np.argsort(start["real_per_s"])[::-1]
+    real = np.full((len(speeds), ranked.size), np.nan)
     frequency = np.full_like(real, np.nan)
-    real[k], frequency[k] = start["real_per_s"][chosen], start["frequency_hz"][chosen]
-    start_share = start["wheelset_share"][chosen]
+    real[k], frequency[k] = start["real_per_s"][ranked], start["frequency_hz"][ranked]
+    start_share = start["wheelset_share"][ranked]
     for order in (range(k + 1, len(speeds)), range(k - 1, -1, -1)):
         # Each track's λ and wheelset share at the last speed it was matched at.
         last, share = real[k] + 2j * np.pi * frequency[k], start_share.copy()
@@ -74,7 +76,7 @@ def tracks(table, speeds, reference, count):
             track, match = linear_sum_assignment(cost)
             real[i, track], frequency[i, track] = rows["real_per_s"][match], rows["frequency_hz"][match]
             last[track], share[track] = candidates[match], rows["wheelset_share"][match]
-    return real, frequency
+    return real[:, :count], frequency[:, :count]
 
 
 def speed_figure(root, speeds, real, frequency, reference):
