@@ -19,7 +19,7 @@ WT_STUDY_RAIL_MODES := $(shell seq 40 40 2000)
 # The linearised model's convergence in the number of modes (make wheelset-track-linear).
 WT_LINEAR_WHEELSET_MODES := 100 200 300
 WT_LINEAR_RAIL_MODES := 500 1000 1500
-# Speeds 10 m/s apart or closer: the 395 Hz wheelset mode moves 17 Hz between 60 and 83 m/s, which 20 m/s steps
-# let the speed figure's tracks lose to a neighbour (1.6 min a speed).
+# Speeds 10 m/s apart or closer: the unstable pair's growth rates vary with speed by up to 30 % between the
+# 20 m/s steps of the default (docs/validation.md); 40–100 s a speed.
 WT_LINEAR_SPEEDS := 20 30 40 50 60 70 76.666666666667 83.333333333333
 WT_STUDY_DORMAND_PRINCE := no
