@@ -80,16 +80,16 @@ void subtract_modal_flexibility(const ReducedModel& model, double speed, const M
       correction.full_contact.norm();
 }
 
-// Symmetric but for round-off: the paper wheelset's K + Kw − V²A differs from its transpose by 1e-16 of its
-// norm (the assembly's summation order), the rail's V Kcw by 6.5e-8.
+// Symmetric but for round-off: the paper wheelset's K + Kw − V²A differs from its transpose by 2e-21 of its
+// norm (Kw's and A's assembly order), the rail's V Kcw by 6.5e-8.
 bool symmetric_to_round_off(const SparseMatrix& a) {
   return SparseMatrix(a - SparseMatrix(a.transpose())).norm() <= 1e-13 * a.norm();
 }
 
 // The series of eqs. 5.7–5.8 from the residual fields X̂ = Ĝ B (right) and Ŷ = Ĝᵀ B (left), Ĝ = K_eq⁻¹ − Φ K̃⁻¹
 // Φᵀ: R₁ = −Ŷᵀ C_eq X̂, R₂ = Ŷᵀ C_eq Ĝ C_eq X̂ − Ŷᵀ M X̂. `static_displacements` is K_eq⁻¹ B (all DOFs); the
-// factorisation is released before K_eqᵀ's is made, so that the two never coexist (the paper wheelset's: 6–8
-// GB).
+// factorisation is released before K_eqᵀ's is made, so that the two never coexist (paper rail: 12.7 GB peak
+// with both, 9.3 GB without).
 void add_residual_series(const FeModel& fe, const ReducedModel& model, double speed,
                          const Eigen::MatrixXd& shapes, std::optional<StaticFlexibility>& flexibility,
                          const ModalFlexibility& modal, const Eigen::MatrixXd& static_displacements,
