@@ -101,10 +101,15 @@ std::vector<ResidualSeries> wheelset_track_residual_series(const ModalBodyData& 
                                                            const ModalBodyData& rail,
                                                            const contact::WheelsetQuasiStaticState& state) {
   const auto series_of = [](const ModalBodyData& body, const char* what) -> const modal::StaticCorrection& {
-    if (!body.correction || !body.correction->has_series())
-      throw InputError(log::cat(what, " static correction: no residual series R1, R2 (eq. 5.7): made for ",
-                                body.correction ? body.correction->modes : 0,
-                                " modes, or by a railmodal-static before static schema version 4; "
+    if (!body.correction)
+      throw InputError(log::cat(what,
+                                ": no static correction, so no residual series R1, R2 (eq. 5.7); give "
+                                "one in the scenario, or --residual quasi-static"));
+    if (!body.correction->has_series())
+      throw InputError(log::cat(what,
+                                " static correction: no residual series R1, R2 (eq. 5.7): truncated to ",
+                                body.correction->modes,
+                                " modes, or made by a railmodal-static before static schema version 4; "
                                 "compute one for the modes kept, or give --residual quasi-static"));
     return *body.correction;
   };
