@@ -105,15 +105,16 @@ void add_residual_series(const FeModel& fe, const ReducedModel& model, double sp
   const Eigen::MatrixXd damped = damping * right;
   const Eigen::MatrixXd residual_of_damped =
       flexibility->solve(damped).displacements - shapes * modal.solve(shapes.transpose() * damped);
+  const SparseMatrix k_eq = equivalent_stiffness(fe, speed);
   Eigen::MatrixXd left = right;
-  if (!symmetric_to_round_off(equivalent_stiffness(fe, speed))) {
+  if (!symmetric_to_round_off(k_eq)) {
     flexibility.reset();
     const StaticFlexibility transposed(fe, speed, true);
     left = transposed.solve(unit_columns(fe.dof_count(), fe.contact_dofs)).displacements -
            shapes * modal.solve_transposed(phi_c_t);
   }
   // Ĝ K_eq Ĝ = Ĝ (eq. 5.9) holds for the true left fields only: a check of them and of the subtraction.
-  const Eigen::MatrixXd stiffness_form = left.transpose() * (equivalent_stiffness(fe, speed) * right);
+  const Eigen::MatrixXd stiffness_form = left.transpose() * (k_eq * right);
   correction.series_identity_error = (stiffness_form - correction.contact).norm() / correction.contact.norm();
   correction.first_order = -left.transpose() * damped;
   correction.second_order =

@@ -115,12 +115,11 @@ std::vector<ResidualSeries> wheelset_track_residual_series(const ModalBodyData& 
   };
   const modal::StaticCorrection& w = series_of(wheelset, "wheelset");
   const modal::StaticCorrection& r = series_of(rail, "rail");
-  const auto in_rail_frame = [&](const Eigen::Matrix3d& axes) {
-    return ResidualSeries{axes * r.first_order * axes.transpose(), axes * r.second_order * axes.transpose()};
+  const auto rail_series = [&](const Eigen::Matrix3d& axes) {
+    return ResidualSeries{in_rail_frame(r.first_order, axes), in_rail_frame(r.second_order, axes)};
   };
-  return {{w.first_order, w.second_order},
-          in_rail_frame(state.left.rail_axes),
-          in_rail_frame(state.right.rail_axes)};
+  return {
+      {w.first_order, w.second_order}, rail_series(state.left.rail_axes), rail_series(state.right.rail_axes)};
 }
 
 DenseSecondOrderSystem rigid_wheel_along_normal(double mass, const Eigen::Vector3d& normal) {

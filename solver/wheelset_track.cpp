@@ -59,10 +59,14 @@ MatrixXd rail_rows(const ModalBodyData& rail, const Eigen::Matrix3d& axes) {
   return axes * rail.model.contact_rows;
 }
 MatrixXd rail_correction(const ModalBodyData& rail, const Eigen::Matrix3d& axes) {
-  return rail.correction ? MatrixXd(axes * rail.correction->contact * axes.transpose()) : MatrixXd();
+  return rail.correction ? in_rail_frame(rail.correction->contact, axes) : MatrixXd();
 }
 
 }  // namespace
+
+MatrixXd in_rail_frame(const MatrixXd& flexibility, const Eigen::Matrix3d& axes) {
+  return axes * flexibility * axes.transpose();
+}
 
 WheelsetTrackModel::WheelsetTrackModel(const ModalBodyData& wheelset, const ModalBodyData& rail,
                                        const contact::WheelsetQuasiStaticState& state, double speed) {

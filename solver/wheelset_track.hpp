@@ -59,6 +59,10 @@ struct ModalBodyData {
   std::optional<modal::StaticCorrection> correction;
 };
 
+// A rail's 3 × 3 flexibility at its contact node (profile frame) in the model frame: T F Tᵀ, T the rail's
+// axes (eq. 6.131).
+MatrixXd in_rail_frame(const MatrixXd& flexibility, const Eigen::Matrix3d& axes);
+
 // The three bodies: wheelset (index 0), left rail (1, y > 0), right rail (2), the rails sharing one linear
 // part. Loads, in the model frame: the wheelset's six contact forces (right wheel x, y, z, then the left's),
 // each rail's three; outputs: the same points' displacements (static correction included) and velocities.
