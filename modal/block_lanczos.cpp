@@ -284,7 +284,7 @@ Pairs converged_pairs(const Basis& basis, const Ritz& ritz, Eigen::Index wanted,
 }  // namespace
 
 Pairs block_nearest_eigenpairs(ShiftedPencil& pencil, const Sparse& mass, Eigen::Index nev,
-                               const BlockLanczosOptions& options) {
+                               const BlockLanczosOptions& options, std::optional<double> reach_down_to) {
   const Eigen::Index n = pencil.size();
   if (nev < 1 || nev >= n) {
     throw InputError(log::cat("block Lanczos: ", nev, " eigenpairs requested of a pencil of size ", n));
@@ -294,7 +294,7 @@ Pairs block_nearest_eigenpairs(ShiftedPencil& pencil, const Sparse& mass, Eigen:
   const Eigen::Index b = std::min(options.block_size, n);
   // ARPACK's basis is 2 nev + 20 vectors; with blocks, room for the nev wanted plus as many again and
   // two blocks (eq. 2.6g).
-  const Eigen::Index max_basis = std::min(n, 2 * nev + 2 * b), capacity = max_basis + b;
+  Eigen::Index max_basis = std::min(n, 2 * nev + 2 * b), capacity = max_basis + b;
   Basis basis{Matrix(n, capacity), Matrix(n, capacity), Matrix::Zero(capacity, capacity), {}};
   std::mt19937_64 random(options.seed);
   // The start block in the range of OP (ARPACK's dgetv0 does the same): a random block has components
@@ -313,6 +313,18 @@ Pairs block_nearest_eigenpairs(ShiftedPencil& pencil, const Sparse& mass, Eigen:
     Eigen::Index converged = 0;
     for (Eigen::Index i = 0; i < wanted; ++i) {
       converged += ritz.residual(i) <= options.tolerance * std::abs(ritz.theta(i));
+    }
+    // The nev nearest all converged but short of `reach_down_to`: more wanted, the basis room grown for
+    // them, the Krylov space kept and expanded further (a new run would recompute the converged ones).
+    if (reach_down_to && converged == nev && basis.next > 0 && nev < n - 1 &&
+        pencil.shift() - ritz.theta.head(nev).cwiseInverse().cwiseAbs().maxCoeff() > *reach_down_to) {
+      nev = std::min(n - 1, nev * 3 / 2);
+      max_basis = std::min(n, 2 * nev + 2 * b);
+      capacity = max_basis + b;
+      basis.v.conservativeResize(Eigen::NoChange, capacity);
+      basis.mv.conservativeResize(Eigen::NoChange, capacity);
+      basis.t.conservativeResizeLike(Matrix::Zero(capacity, capacity));
+      continue;
     }
     // basis.next == 0: V spans an invariant subspace, its Ritz pairs are exact.
     if (converged == nev || basis.next == 0 || restarts == options.max_restarts) {

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <cstdint>
+#include <optional>
 
 namespace railmodal::modal {
 
@@ -33,8 +34,11 @@ struct BlockLanczosOptions {
 // The `nev` eigenvalues nearest the pencil's shift σ (largest |θ|, θ = 1/(λ − σ), of OP = (K − σM)⁻¹M),
 // by block Lanczos with full M-reorthogonalisation and Krylov–Schur thick restarts (eq. 2.6g). Returns
 // only the converged pairs: the nev nearest σ when all converge, fewer when the restarts run out.
-// `mass` is the pencil's M (its products with whole blocks are done here).
+// `mass` is the pencil's M (its products with whole blocks are done here). With `reach_down_to` (a λ below
+// σ), nev grows by half in the same Krylov space, not in a new run, until the nev nearest reach down to it
+// (a slice's lower boundary, eq. 2.6c).
 Pairs block_nearest_eigenpairs(ShiftedPencil& pencil, const Eigen::SparseMatrix<double>& mass,
-                               Eigen::Index nev, const BlockLanczosOptions& options = {});
+                               Eigen::Index nev, const BlockLanczosOptions& options = {},
+                               std::optional<double> reach_down_to = std::nullopt);
 
 }  // namespace railmodal::modal

@@ -90,20 +90,52 @@ struct ChunkBuffers {
   }
 };
 
-// ΦᵀAΦ by chunks of Φ's columns (OpenBLAS GEMM); the lower triangle from the upper one for a symmetric or
-// skew A.
-Eigen::MatrixXd project_chunked(const Sparse& a, const Eigen::MatrixXd& phi) {
+// Φ_Jᵀ A Φ_J by chunks of the columns J (all when empty) of Φ (OpenBLAS GEMM), the sum over the DOFs on
+// `quadrature`'s rows of Φ with its weights (all rows, weight 1, when empty); the lower triangle from the
+// upper one for a symmetric or skew A.
+Eigen::MatrixXd project_chunked(const Sparse& a, const Eigen::MatrixXd& phi,
+                                const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature) {
   const Symmetry symmetry = symmetry_of(a);
-  const Eigen::Index m = phi.cols();
+  std::vector<Eigen::Index> columns = modes;
+  if (columns.empty()) {
+    columns.resize(phi.cols());
+    for (Eigen::Index j = 0; j < phi.cols(); ++j) columns[j] = j;
+  }
+  const Eigen::Index m = static_cast<Eigen::Index>(columns.size());
+  // The GEMM's left factor: Φ itself, or its quadrature rows of the columns J gathered once.
+  const bool whole = quadrature.dofs.empty() && modes.empty();
+  Eigen::MatrixXd gathered;
+  if (!whole) {
+    gathered = quadrature.dofs.empty() ? Eigen::MatrixXd(phi(Eigen::all, columns))
+                                       : Eigen::MatrixXd(phi(quadrature.dofs, columns));
+  }
+  const Eigen::MatrixXd& left = whole ? phi : gathered;
+  // A's rows on the quadrature's DOFs, row-major (Eigen's OpenMP product splits them between threads): A Φ
+  // is needed there only.
+  Eigen::SparseMatrix<double, Eigen::RowMajor> rows_of_a;
+  if (!quadrature.dofs.empty()) {
+    std::vector<Eigen::Triplet<double>> ones;
+    ones.reserve(quadrature.dofs.size());
+    for (std::size_t k = 0; k < quadrature.dofs.size(); ++k)
+      ones.emplace_back(static_cast<Eigen::Index>(k), quadrature.dofs[k], quadrature.weights[k]);
+    Sparse weighted_selection(static_cast<Eigen::Index>(quadrature.dofs.size()), a.rows());
+    weighted_selection.setFromTriplets(ones.begin(), ones.end());
+    rows_of_a = weighted_selection * a;
+  }
   Eigen::MatrixXd projected(m, m);
   ChunkBuffers chunk;
   for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
     const Eigen::Index width = std::min(kChunk, m - begin);
-    chunk.load(phi, begin, width);
-    times(a, symmetry, chunk.phi, chunk.a_phi);
+    chunk.phi =
+        phi(Eigen::all, std::vector<Eigen::Index>(columns.begin() + begin, columns.begin() + begin + width));
+    if (quadrature.dofs.empty()) {
+      times(a, symmetry, chunk.phi, chunk.a_phi);
+    } else {
+      chunk.a_phi.noalias() = rows_of_a * chunk.phi;
+    }
     chunk.a_phi_columns = chunk.a_phi;
     const Eigen::Index rows = symmetry == Symmetry::general ? m : begin + width;
-    blas::gemm(CblasTrans, 1.0, phi.leftCols(rows), chunk.a_phi_columns, 0.0,
+    blas::gemm(CblasTrans, 1.0, left.leftCols(rows), chunk.a_phi_columns, 0.0,
                projected.block(0, begin, rows, width));
   }
   if (symmetry != Symmetry::general) {
@@ -170,7 +202,7 @@ Eigen::MatrixXd symmetric_times(const Sparse& a, const Eigen::Ref<const Eigen::M
 }
 
 void m_orthonormalise_ascending(const Sparse& mass, Eigen::MatrixXd& phi) {
-  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> cholesky(project_chunked(mass, phi));
+  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> cholesky(project_chunked(mass, phi, {}, {}));
   if (cholesky.info() != Eigen::Success) {
     throw NumericalError("M-orthonormalisation: the modes are linearly dependent (Gram matrix not definite)");
   }
@@ -178,24 +210,40 @@ void m_orthonormalise_ascending(const Sparse& mass, Eigen::MatrixXd& phi) {
 }
 
 Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi) {
+  return project_sparse(a, phi, {}, {});
+}
+
+Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi,
+                               const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature) {
   std::vector<bool> used(a.rows(), false);
   for (Eigen::Index j = 0; j < a.outerSize(); ++j) {
     for (Sparse::InnerIterator it(a, j); it; ++it) {
       if (it.value() != 0.0) used[it.row()] = used[j] = true;
     }
   }
-  std::vector<Eigen::Index> dofs;
+  std::vector<Eigen::Index> dofs, position(a.rows(), -1);
   for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    if (used[i]) dofs.push_back(i);
+    if (used[i]) position[i] = static_cast<Eigen::Index>(dofs.size()), dofs.push_back(i);
   }
-  if (static_cast<Eigen::Index>(dofs.size()) == a.rows()) return project_chunked(a, phi);
-  // A = Sᵀ A_s S with S the selection of the DOFs A touches: ΦᵀAΦ = (SΦ)ᵀ A_s (SΦ).
+  if (static_cast<Eigen::Index>(dofs.size()) == a.rows()) return project_chunked(a, phi, modes, quadrature);
+  // A = Sᵀ A_s S with S the selection of the DOFs A touches: ΦᵀAΦ = (SΦ)ᵀ A_s (SΦ), the quadrature's
+  // rows among them.
   std::vector<Eigen::Triplet<double>> ones;
   for (size_t i = 0; i < dofs.size(); ++i) ones.emplace_back(static_cast<Eigen::Index>(i), dofs[i], 1.0);
   Sparse selection(static_cast<Eigen::Index>(dofs.size()), a.rows());
   selection.setFromTriplets(ones.begin(), ones.end());
   const Sparse restricted = selection * a * selection.transpose();
-  return project_chunked(restricted, phi(dofs, Eigen::all));
+  DofQuadrature on_used;
+  for (std::size_t k = 0; k < quadrature.dofs.size(); ++k) {
+    if (position[quadrature.dofs[k]] < 0) continue;
+    on_used.dofs.push_back(position[quadrature.dofs[k]]);
+    on_used.weights.push_back(quadrature.weights[k]);
+  }
+  if (!quadrature.dofs.empty() && on_used.dofs.empty()) {
+    const Eigen::Index m = modes.empty() ? phi.cols() : static_cast<Eigen::Index>(modes.size());
+    return Eigen::MatrixXd::Zero(m, m);
+  }
+  return project_chunked(restricted, phi(dofs, Eigen::all), modes, on_used);
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <optional>
+#include <vector>
 
 namespace railmodal::modal {
 
@@ -15,6 +16,9 @@ namespace railmodal::modal {
 struct ModeSelection {
   std::optional<Eigen::Index> count;
   std::optional<double> max_frequency_hz;
+  // The inertia count at max_frequency_hz when the caller has it (the mirror split's limit search): the
+  // slicing solver then needs no factorisation of its own there.
+  std::optional<Eigen::Index> count_below_max_frequency = std::nullopt;
 };
 
 // InputError unless exactly one of the two is given, a count lies in [1, max_count] (what the solver can
@@ -68,6 +72,17 @@ void m_orthonormalise_ascending(const Eigen::SparseMatrix<double>& mass, Eigen::
 // live on the foot faces), chunks of columns of Φ each multiplied in one pass over A, then one GEMM;
 // only the upper triangle when A is symmetric or skew (the lower by ±): half the flops.
 Eigen::MatrixXd project_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& phi);
+
+// A sum over the DOFs taken on some of them, weighted: Σ_k weights_k x(dofs_k) y(dofs_k).
+struct DofQuadrature {
+  std::vector<Eigen::Index> dofs;
+  std::vector<double> weights;
+};
+
+// Φ_Jᵀ A Φ_J for the columns J = `modes` of Φ (all when empty), the sum over the DOFs by `quadrature` (all
+// DOFs, weight 1, when empty): the projection on one mirror class by its representative DOFs (eq. 2.7e).
+Eigen::MatrixXd project_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& phi,
+                               const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature);
 
 // Accuracy of computed modes, measured independently of the solver (eq. 2.7a): per mode the backward error
 // η = ‖K φ − ω² M φ‖ / ((‖K‖ + ω² ‖M‖) ‖φ‖) (1-norms of the matrices, 2-norms of the vectors), the

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,9 +34,6 @@ namespace {
 using Sparse = Eigen::SparseMatrix<double>;
 using Index = Eigen::Index;
 constexpr std::array<Parity, 2> kParities{Parity::even, Parity::odd};
-// Assembly sums the same element entries in another order for a node and its image: round-off only
-// (7.5e-15 measured on the paper rail's K).
-constexpr double kInvariance = 1e-12;
 
 double hz(double lambda) {
   return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
@@ -110,6 +108,29 @@ class SharedPairs {
   void* memory_ = nullptr;
 };
 
+// fork() for the odd class's process: in the child (0 returned) the parent's signal registrations forgotten
+// and the kernel's SIGKILL when the parent dies, whatever ends it (SIGKILL included; a parent that died
+// before prctl() shows as another parent: the child ends at once); in the parent the child's pid.
+pid_t fork_odd_class() {
+  std::cerr.flush();
+  const pid_t parent = getpid();
+  const pid_t child = fork();
+  if (child < 0) throw NumericalError("mirror split: fork failed (no second process for the odd class)");
+  if (child == 0) {
+    interrupt::forget_inherited();
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) std::_Exit(1);
+  }
+  return child;
+}
+
+// waitpid() through interruptions by the parent's handled signals; the child's status.
+int reap(pid_t child) {
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  return status;
+}
+
 // solve(0) here and solve(1) in a child process at the same time, or one after the other when not
 // concurrent; the first failure rethrown after both have ended.
 template <class Solve>
@@ -122,15 +143,8 @@ std::array<EigenPairs, 2> solve_classes(bool concurrent, Index odd_rows, Index o
     return pairs;
   }
   SharedPairs odd(odd_rows, odd_count);
-  std::cerr.flush();
-  const pid_t parent = getpid();
-  const pid_t child = fork();
-  if (child < 0) throw NumericalError("mirror split: fork failed (no second process for the odd class)");
+  const pid_t child = fork_odd_class();
   if (child == 0) {
-    // The child ends with its parent, whatever ends the parent (SIGKILL included): the kernel sends it
-    // SIGKILL when the parent dies; a parent that died before prctl() shows as another parent.
-    interrupt::forget_inherited();
-    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) std::_Exit(1);
     try {
       const blas::SerialKernels serial;
       odd.store(solve(1));
@@ -151,9 +165,7 @@ std::array<EigenPairs, 2> solve_classes(bool concurrent, Index odd_rows, Index o
     even_failure = std::current_exception();
     kill(child, SIGTERM);
   }
-  int status = 0;
-  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
+  const int status = reap(child);
   registered_child.release();  // reaped: its pid may be another process's from now on
   if (even_failure) std::rethrow_exception(even_failure);
   if (!WIFEXITED(status)) {
@@ -164,19 +176,40 @@ std::array<EigenPairs, 2> solve_classes(bool concurrent, Index odd_rows, Index o
   return pairs;
 }
 
-// Eigenvalues below λ of each class: the inertia of its pencil (eq. 2.6b), one factorisation per class.
+// Eigenvalues below λ of each class: the inertia of its pencil (eq. 2.6b), one factorisation per class;
+// when concurrent, the odd class's in a child process at the same time as the even class's here (MUMPS
+// keeps per-process state), asked for each λ and answering its count through a socket pair (a send to a
+// child that died fails, where a pipe's write would raise SIGPIPE).
 class ClassCounts {
  public:
-  explicit ClassCounts(const std::array<ClassPencil, 2>& classes) {
+  ClassCounts(const std::array<ClassPencil, 2>& classes, bool concurrent) {
     for (int c = 0; c < 2; ++c) {
       pencils_[c] = std::make_unique<ShiftedPencil>(classes[c].stiffness, classes[c].mass);
     }
+    if (concurrent) start_odd_counter();
   }
+  ~ClassCounts() {
+    if (child_ <= 0) return;
+    close(socket_);  // end of the questions: the child exits
+    reap(child_);
+    registered_child_.reset();
+  }
+  ClassCounts(const ClassCounts&) = delete;
+  ClassCounts& operator=(const ClassCounts&) = delete;
+
   std::array<Index, 2> below(double lambda) {
     std::array<Index, 2> counts{};
-    for (int c = 0; c < 2; ++c) {
-      pencils_[c]->factorize(lambda);
-      counts[c] = pencils_[c]->negative_pivots();
+    if (child_ > 0 && send(socket_, &lambda, sizeof lambda, MSG_NOSIGNAL) != sizeof lambda) {
+      throw NumericalError("mirror split: the odd class's counting process is gone");
+    }
+    counts[0] = count(0, lambda);
+    if (child_ > 0) {
+      if (recv(socket_, &counts[1], sizeof counts[1], MSG_WAITALL) != sizeof counts[1] || counts[1] < 0) {
+        throw NumericalError(log::cat("mirror split: the odd class's inertia count at ", hz(lambda),
+                                      " Hz failed (a singular pencil, or out of memory)"));
+      }
+    } else {
+      counts[1] = count(1, lambda);
     }
     log::info("inertia: ", counts[0] + counts[1], " eigenvalues below ", hz(lambda), " Hz (", counts[0],
               " even, ", counts[1], " odd)");
@@ -184,7 +217,41 @@ class ClassCounts {
   }
 
  private:
+  Index count(int c, double lambda) {
+    pencils_[c]->factorize(lambda);
+    return pencils_[c]->negative_pivots();
+  }
+
+  void start_odd_counter() {
+    int ends[2];
+    if (socketpair(AF_UNIX, SOCK_STREAM, 0, ends) != 0) {
+      throw NumericalError("mirror split: no socket pair for the counts");
+    }
+    child_ = fork_odd_class();
+    if (child_ == 0) {
+      close(ends[0]);
+      const blas::SerialKernels serial;
+      for (double lambda; recv(ends[1], &lambda, sizeof lambda, MSG_WAITALL) == sizeof lambda;) {
+        Index answer = -1;
+        try {
+          answer = count(1, lambda);
+        } catch (const std::exception&) {
+        }
+        if (send(ends[1], &answer, sizeof answer, MSG_NOSIGNAL) != sizeof answer) break;
+      }
+      std::_Exit(0);
+    }
+    close(ends[1]);
+    socket_ = ends[0];
+    registered_child_ = std::make_unique<interrupt::ChildProcess>(child_);
+    serial_ = std::make_unique<blas::SerialKernels>();
+  }
+
   std::array<std::unique_ptr<ShiftedPencil>, 2> pencils_;
+  pid_t child_ = -1;
+  int socket_ = -1;
+  std::unique_ptr<interrupt::ChildProcess> registered_child_;
+  std::unique_ptr<blas::SerialKernels> serial_;  // each process on one core while both count
 };
 
 // A limit λ* with target ≤ N(λ*) ≤ target + target/50 + 8, N the count of both classes (eq. 2.6i): secant
@@ -237,7 +304,7 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
   const Index n = stiffness.rows();
   validate(mirror_, n, "mirror split");
   for (const auto& [matrix, what] : {std::pair{&stiffness, "stiffness"}, std::pair{&mass, "mass"}}) {
-    if (const double asymmetry = mirror_asymmetry(*matrix, mirror_); asymmetry > kInvariance) {
+    if (const double asymmetry = mirror_asymmetry(*matrix, mirror_); !(asymmetry <= kMirrorInvariance)) {
       throw InputError(log::cat(
           "mirror split: the ", what,
           " matrix is not invariant under the mirror map (max |RAR - A| / max |A| = ", asymmetry, ")"));
@@ -261,7 +328,7 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
   double lambda_limit = 0.0;
   std::array<Index, 2> counted{};
   {
-    ClassCounts counts(classes);
+    ClassCounts counts(classes, concurrent_);
     if (selection.count) {
       std::tie(lambda_limit, counted) =
           limit_for_count(counts, *selection.count, one_norm(stiffness) / one_norm(mass), n);
@@ -275,13 +342,20 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
   }
 
   // 3. Each class's modes below the limit, proven by the per-class solver, then checked against the count.
-  const ModeSelection below{.count = std::nullopt, .max_frequency_hz = hz(lambda_limit)};
+  // max_frequency_hz rounds λ_limit: the count the classes are held to is this one (checked below).
+  std::array<ModeSelection, 2> below;
+  for (int c = 0; c < 2; ++c) {
+    below[c] = {
+        .count = std::nullopt, .max_frequency_hz = hz(lambda_limit), .count_below_max_frequency = counted[c]};
+  }
+  log::info("mirror split: ", counted[0], " even and ", counted[1], " odd modes below ", hz(lambda_limit),
+            " Hz, the classes solved ", concurrent_ ? "in two processes" : "one after the other");
   const std::array<EigenPairs, 2> found =
       solve_classes(concurrent_, classes[1].basis.cols(), counted[1], [&](int c) {
         if (counted[c] == 0)
           return EigenPairs{Eigen::VectorXd(0), Eigen::MatrixXd(classes[c].basis.cols(), 0)};
         const log::Context context(name(kParities[c]));
-        EigenPairs pairs = per_class_.lowest_modes(classes[c].stiffness, classes[c].mass, below);
+        EigenPairs pairs = per_class_.lowest_modes(classes[c].stiffness, classes[c].mass, below[c]);
         if (pairs.omega.size() != counted[c]) {
           throw NumericalError(log::cat("mirror split: ", pairs.omega.size(), " ", name(kParities[c]),
                                         " modes found below ", hz(lambda_limit), " Hz, the inertia count is ",

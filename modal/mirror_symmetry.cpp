@@ -185,20 +185,36 @@ std::optional<Eigen::VectorXi> mode_parities(const MirrorMap& mirror, const Eige
   return parity;
 }
 
-void separate_classes(Eigen::MatrixXd& projected, const Eigen::VectorXi& parity, double tolerance,
-                      const std::string& what) {
-  const double largest = projected.cwiseAbs().maxCoeff();
-  double across = 0.0;
-  for (Eigen::Index j = 0; j < projected.cols(); ++j)
-    for (Eigen::Index i = 0; i < projected.rows(); ++i)
-      if (parity(i) != parity(j)) across = std::max(across, std::abs(projected(i, j)));
-  if (!(across <= tolerance * largest))
-    throw NumericalError(
-        log::cat("projected ", what, " couples the even and odd mirror classes (largest entry ", across,
-                 " against ", largest, "): the FE operator does not commute with the reflection"));
-  for (Eigen::Index j = 0; j < projected.cols(); ++j)
-    for (Eigen::Index i = 0; i < projected.rows(); ++i)
-      if (parity(i) != parity(j)) projected(i, j) = 0.0;
+DofQuadrature class_quadrature(const MirrorMap& mirror) {
+  DofQuadrature quadrature;
+  for (Eigen::Index i = 0; i < mirror.dof_count(); ++i) {
+    const Eigen::Index p = mirror.dof(i);
+    if (i > p) continue;
+    quadrature.dofs.push_back(i);
+    quadrature.weights.push_back(i < p ? 2.0 : 1.0);
+  }
+  return quadrature;
+}
+
+Eigen::MatrixXd project_by_class(const Eigen::SparseMatrix<double>& x, const Eigen::MatrixXd& phi,
+                                 const Eigen::VectorXi& parity, const MirrorMap& mirror,
+                                 const std::string& what) {
+  if (const double asymmetry = mirror_asymmetry(x, mirror); !(asymmetry <= kMirrorInvariance)) {
+    throw NumericalError(log::cat("projection: ", what,
+                                  " does not commute with the reflection (max |RXR - X| / ",
+                                  "max |X| = ", asymmetry, "), so it would couple the even and odd modes"));
+  }
+  const DofQuadrature quadrature = class_quadrature(mirror);
+  Eigen::MatrixXd projected = Eigen::MatrixXd::Zero(phi.cols(), phi.cols());
+  for (const int sign : {1, -1}) {
+    std::vector<Eigen::Index> modes;
+    for (Eigen::Index j = 0; j < parity.size(); ++j) {
+      if (parity(j) == sign) modes.push_back(j);
+    }
+    if (modes.empty()) continue;
+    projected(modes, modes) = project_sparse(x, phi, modes, quadrature);
+  }
+  return projected;
 }
 
 }  // namespace railmodal::modal

@@ -10,6 +10,8 @@
 #include <optional>
 #include <string>
 
+#include "modal/eigensolver.hpp"
+
 namespace railmodal::modal {
 
 struct MirrorMap {
@@ -31,6 +33,9 @@ void validate(const MirrorMap& mirror, Eigen::Index dof_count, const std::string
 // max |R A R − A| / max |A|: zero for a matrix the reflection leaves unchanged, round-off for an assembled
 // one of a mirror-symmetric mesh.
 double mirror_asymmetry(const Eigen::SparseMatrix<double>& a, const MirrorMap& mirror);
+// Assembly sums the same element entries in another order for a node and its image: round-off only
+// (7.5e-15 measured on the paper rail's K).
+inline constexpr double kMirrorInvariance = 1e-12;
 
 enum class Parity { even, odd };
 const char* name(Parity parity);
@@ -41,11 +46,18 @@ const char* name(Parity parity);
 std::optional<Eigen::VectorXi> mode_parities(const MirrorMap& mirror, const Eigen::MatrixXd& shapes,
                                              double tolerance);
 
-// Sets to exactly zero the entries of a projected operator ΦᵀXΦ between an even and an odd mode (zero in
-// exact arithmetic for an X that commutes with R, eq. 2.7e), after checking that they are at round-off:
-// NumericalError naming `what` when one exceeds `tolerance` times the largest entry.
-void separate_classes(Eigen::MatrixXd& projected, const Eigen::VectorXi& parity, double tolerance,
-                      const std::string& what);
+// The pairs and plane DOFs of the reflection, i ≤ p(i), weighted 2 (a pair) and 1 (the plane): for two
+// vectors of one class, Σ_i x_i y_i over all DOFs equals this sum over them (the two terms of a pair are
+// equal, s_i² = 1; eq. 2.7e).
+DofQuadrature class_quadrature(const MirrorMap& mirror);
+
+// ΦᵀXΦ for the modes of a mirror split (`parity` +1 or −1 per mode, mode_parities) and an X that commutes
+// with the reflection (eq. 2.7e): each class's block over class_quadrature's DOFs, the blocks between the
+// classes exactly zero (X φ keeps φ's parity). NumericalError naming `what` when X does not commute with R
+// to round-off (mirror_asymmetry above kMirrorInvariance).
+Eigen::MatrixXd project_by_class(const Eigen::SparseMatrix<double>& x, const Eigen::MatrixXd& phi,
+                                 const Eigen::VectorXi& parity, const MirrorMap& mirror,
+                                 const std::string& what);
 
 // Orthonormal basis T (n x n_c, sparse) of one class: (e_i + π s_i e_p(i))/√2 for each pair i < p(i) (π = ±1
 // the parity), and e_i for a DOF on the plane (p(i) = i) whose sign is the parity's.

@@ -92,34 +92,30 @@ std::vector<Eigen::Index> ReducedModel::rigid_modes() const {
 ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta,
                      ModalBase base) {
   const Eigen::MatrixXd& phi = modes.shapes;
-  ReducedModel model{modes.omega,
-                     zeta,
-                     project_sparse(fe.G, phi),
-                     project_sparse(fe.A, phi),
-                     project_sparse(fe.Cw, phi),
-                     project_sparse(fe.Kcw, phi),
-                     rows_at(phi, fe.contact_dofs),
-                     rows_at(phi, fe.output_dofs),
-                     fe.contact_dofs,
-                     fe.output_dofs,
-                     fe.centrifugal_load.size() > 0 ? Eigen::VectorXd(phi.transpose() * fe.centrifugal_load)
-                                                    : Eigen::VectorXd(),
-                     Eigen::VectorXi(),
-                     base == ModalBase::free ? project_sparse(fe.Kw, phi) : Eigen::MatrixXd()};
   // Eq. 2.7e: modes of the mirror classes (φ = T_c ψ is exactly even or odd) decouple G̃, Ã, C̃w, K̃cw
-  // exactly; the round-off between the classes is dropped so the solver sees the two blocks
-  // (docs/integrators.md (4.2a)). Mixed modes of a whole-model solve keep the matrices as they are.
+  // exactly: each class's block alone, over its representative DOFs (a quarter of the whole projection's
+  // flops), the blocks between the classes exact zeros, so the solver sees the two blocks
+  // (docs/integrators.md (4.2a)). Mixed modes of a whole-model solve are projected as they are.
   constexpr double pure_class = 1e-12;  // φ = T_c ψ: its pairs are equal or opposite to the last bit
-  constexpr double round_off = 1e-10;  // cross-class entries of a commuting operator: ~ε n ‖X‖ ‖φ‖²
-  if (!fe.mirror) return model;
-  const std::optional<Eigen::VectorXi> parity = mode_parities(*fe.mirror, phi, pure_class);
-  if (!parity) return model;
-  separate_classes(model.G, *parity, round_off, "G");
-  separate_classes(model.A, *parity, round_off, "A");
-  separate_classes(model.Cw, *parity, round_off, "Cw");
-  separate_classes(model.Kcw, *parity, round_off, "Kcw");
-  if (model.Kw.size() > 0) separate_classes(model.Kw, *parity, round_off, "Kw");
-  return model;
+  const std::optional<Eigen::VectorXi> parity =
+      fe.mirror ? mode_parities(*fe.mirror, phi, pure_class) : std::nullopt;
+  auto projected = [&](const SparseMatrix& x, const char* what) {
+    return parity ? project_by_class(x, phi, *parity, *fe.mirror, what) : project_sparse(x, phi);
+  };
+  return ReducedModel{modes.omega,
+                      zeta,
+                      projected(fe.G, "G"),
+                      projected(fe.A, "A"),
+                      projected(fe.Cw, "Cw"),
+                      projected(fe.Kcw, "Kcw"),
+                      rows_at(phi, fe.contact_dofs),
+                      rows_at(phi, fe.output_dofs),
+                      fe.contact_dofs,
+                      fe.output_dofs,
+                      fe.centrifugal_load.size() > 0 ? Eigen::VectorXd(phi.transpose() * fe.centrifugal_load)
+                                                     : Eigen::VectorXd(),
+                      Eigen::VectorXi(),
+                      base == ModalBase::free ? projected(fe.Kw, "Kw") : Eigen::MatrixXd()};
 }
 
 Eigen::MatrixXd modal_stiffness(const ReducedModel& model, double speed) {

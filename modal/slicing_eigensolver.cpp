@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -84,8 +85,9 @@ Pairs nearest_eigenpairs(ShiftedPencil& pencil, a_int nev) {
   return pairs;
 }
 
-// The backend of a run: the nev eigenpairs nearest the pencil's shift (eq. 2.6c or 2.6g).
-using NearestPairs = std::function<Pairs(ShiftedPencil&, Eigen::Index)>;
+// The backend of a run: the nev eigenpairs nearest the pencil's shift (eq. 2.6c or 2.6g); the block Lanczos
+// grows nev in place until they reach down to the given λ, if one is given; ARPACK ignores it.
+using NearestPairs = std::function<Pairs(ShiftedPencil&, Eigen::Index, std::optional<double>)>;
 
 // One Lanczos run at the shift σ: its modes, the interval they cover and the
 // inertia count at σ that comes with the factorisation the run used. The nev
@@ -101,12 +103,13 @@ struct Run {
 
 // Run at the pencil's current shift. Fewer than nev converged: only those
 // nearer than the nearest missing one are proven, take half the nearest.
-Run run_at_shift(ShiftedPencil& pencil, Eigen::Index nev, const NearestPairs& nearest) {
+Run run_at_shift(ShiftedPencil& pencil, Eigen::Index nev, const NearestPairs& nearest,
+                 std::optional<double> reach_down_to = std::nullopt) {
   nev = std::min(nev, pencil.size() - 1);
-  Run run{pencil.shift(), pencil.negative_pivots(), nearest(pencil, nev), 0.0};
+  Run run{pencil.shift(), pencil.negative_pivots(), nearest(pencil, nev, reach_down_to), 0.0};
   if (run.modes.lambda.size() > 0) {
     const Eigen::ArrayXd distance = (run.modes.lambda.array() - run.shift).abs();
-    run.reach = run.modes.lambda.size() == nev ? distance.maxCoeff() : 0.5 * distance.minCoeff();
+    run.reach = run.modes.lambda.size() >= nev ? distance.maxCoeff() : 0.5 * distance.minCoeff();
   }
   return run;
 }
@@ -149,7 +152,7 @@ std::optional<double> slice_boundary(const Pairs& above, double lambda_scale) {
 // corrected from the count (a factorisation is cheaper than a wasted run); nev
 // grown until the nearest set reaches down to `lower` (eq. 2.6c).
 Run next_run(ShiftedPencil& pencil, double lower, Eigen::Index count_lower, const Pairs& previous,
-             Eigen::Index nev, double lambda_scale, const NearestPairs& nearest) {
+             Eigen::Index nev, Eigen::Index smallest_run, double lambda_scale, const NearestPairs& nearest) {
   const Eigen::Index size = previous.lambda.size();
   const double spacing = size >= 2 ? (previous.lambda(size - 1) - previous.lambda(size / 2)) /
                                          static_cast<double>(std::max<Eigen::Index>(size - 1 - size / 2, 1))
@@ -163,9 +166,12 @@ Run next_run(ShiftedPencil& pencil, double lower, Eigen::Index count_lower, cons
     if (below >= 0.25 * nev && below <= 0.65 * nev) break;
     distance *= target / static_cast<double>(std::max<Eigen::Index>(below, 1));
   }
+  // Sized by the count, so that the nearest set reaches just below `lower` (about half of it lies below σ):
+  // a run of nev with 0.25 nev below σ found as many again below `lower`, modes of the last slice (paper
+  // rail: 47 of a run's 100). At least `smallest_run`.
   Eigen::Index run_nev =
-      std::max(nev, static_cast<Eigen::Index>(std::ceil(static_cast<double>(below) / 0.45)));
-  Run run = run_at_shift(pencil, run_nev, nearest);
+      std::max(smallest_run, static_cast<Eigen::Index>(std::ceil(static_cast<double>(below) / 0.45)));
+  Run run = run_at_shift(pencil, run_nev, nearest, lower);
   for (int growth = 0; growth < 3 && run.bottom() > lower && run_nev < pencil.size() - 1; ++growth) {
     run_nev = run_nev * 3 / 2;
     run = run_at_shift(pencil, run_nev, nearest);
@@ -241,15 +247,16 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   // 1. σ₀ < 0 below every eigenvalue (K − σ₀M is definite even with rigid-body
   //    modes, eq. 2.6e); an eigenvalue below it means K is indefinite.
   ShiftedPencil pencil(stiffness, mass);
-  const NearestPairs nearest = [&](ShiftedPencil& shifted, Eigen::Index nev) {
+  const NearestPairs nearest = [&](ShiftedPencil& shifted, Eigen::Index nev,
+                                   std::optional<double> reach_down_to) {
     if (options_.lanczos == SlicingOptions::Lanczos::arpack) {
       return nearest_eigenpairs(shifted, static_cast<a_int>(nev));
     }
-    return block_nearest_eigenpairs(shifted, mass, nev, {.block_size = options_.block_size});
+    return block_nearest_eigenpairs(shifted, mass, nev, {.block_size = options_.block_size}, reach_down_to);
   };
   // A frequency limit's inertia count N_stop: the size of the last run (closing_run).
-  std::optional<Eigen::Index> count_stop;
-  if (std::isfinite(lambda_stop)) {
+  std::optional<Eigen::Index> count_stop = selection.count_below_max_frequency;
+  if (std::isfinite(lambda_stop) && !count_stop) {
     pencil.factorize(lambda_stop);
     count_stop = pencil.negative_pivots();
   }
@@ -265,6 +272,10 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   //    eigenvalues. A count that differs from the modes found is retried once
   //    with twice the nev, then a NumericalError (eqs. 2.6c–2.6d).
   const Eigen::Index nev = options_.modes_per_slice;
+  // The smallest run after the first: half a slice, so that its modes pay for its factorisations, and four
+  // blocks of the block Lanczos (measured: runs of 12 modes in five blocks left a 1896-DOF rail's modes at
+  // up to 217 round-off floors of ρ, at least four blocks at 18; tests/modal/rail_modes_test.cpp).
+  const Eigen::Index smallest_run = std::max(nev / 2, 4 * options_.block_size);
   double lower = pencil.shift();
   Eigen::Index count_lower = 0;
   Run run = run_at_shift(pencil, nev, nearest);
@@ -331,8 +342,8 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
       continue;
     }
     log::info("slice ", index + 1, " [", hz(lower), ", ", hz(*upper), "] Hz, shift ", hz(run.shift),
-              " Hz: ", count, " modes, inertia ", inertia, " (", pencil.solves() - solves_mark, " solves, ",
-              seconds() - time_mark, " s)");
+              " Hz: ", count, " of the run's ", run.modes.lambda.size(), " modes, inertia ", inertia, " (",
+              pencil.solves() - solves_mark, " solves, ", seconds() - time_mark, " s)");
     solves_mark = pencil.solves(), time_mark = seconds();
     slices.push_back(std::move(slice));
     found += count;
@@ -341,7 +352,7 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
     count_lower = pencil.negative_pivots();
     run = count_stop && *count_stop - count_lower <= 2 * nev
               ? closing_run(pencil, lower, count_lower, lambda_stop, *count_stop, nearest)
-              : next_run(pencil, lower, count_lower, slices.back(), nev, lambda_scale, nearest);
+              : next_run(pencil, lower, count_lower, slices.back(), nev, smallest_run, lambda_scale, nearest);
     ++index, attempt = 0;
   }
   log::info("slicing: ", found, " modes in ", slices.size(), " slices, ", pencil.factorizations(),

@@ -159,6 +159,35 @@ TEST(BlockLanczos, ABasisFillingTheSpaceGivesEveryPair) {
   EXPECT_LE(result.solves, cube.stiffness.rows() + 8);
 }
 
+// A lower bound the nev nearest do not reach: nev grows in the same Krylov space until they do (eq. 2.6c),
+// and what comes back is still exactly the nearest set, every eigenvalue between the bound and σ in it.
+TEST(BlockLanczos, GrowsInPlaceUntilTheNearestReachTheBound) {
+  const Cube cube = q1_cube(10);
+  const double sigma = shift_in_gap(cube.exact, 299);
+  constexpr Eigen::Index kNev = 40;
+  const double bound = nearest(cube.exact, sigma, 100).front();  // the reach of about 100 nearest
+  ShiftedPencil pencil(cube.stiffness, cube.mass);
+  pencil.factorize(sigma);
+  const Pairs pairs = block_nearest_eigenpairs(pencil, cube.mass, kNev, {}, bound);
+  const Eigen::Index found = pairs.lambda.size();
+  EXPECT_GT(found, kNev);
+  EXPECT_LE(found, 200) << "grown past the bound's need (by halves from 40: at most 3 growths to 135)";
+  const std::vector<double> expected = nearest(cube.exact, sigma, found);
+  for (Eigen::Index r = 0; r < found; ++r) {
+    EXPECT_NEAR(pairs.lambda(r) / expected[r], 1.0, 1e-10) << "mode " << r;  // as above
+  }
+  const auto between = [&](const auto& values) {
+    return std::count_if(values.begin(), values.end(), [&](double l) { return l >= bound && l <= sigma; });
+  };
+  EXPECT_EQ(between(std::vector<double>(pairs.lambda.data(), pairs.lambda.data() + found)),
+            between(cube.exact));
+  expect_accurate(cube, pairs);
+  // Without a bound: exactly the nev asked for.
+  ShiftedPencil unbounded(cube.stiffness, cube.mass);
+  unbounded.factorize(sigma);
+  EXPECT_EQ(block_nearest_eigenpairs(unbounded, cube.mass, kNev).lambda.size(), kNev);
+}
+
 TEST(BlockLanczos, RunsAreReproducible) {
   const Cube cube = q1_cube(8);
   const double sigma = shift_in_gap(cube.exact, 99);

@@ -204,8 +204,9 @@ TEST(MirrorSplit, ACountInsideAClusterTakesTheWholeCluster) {
   EXPECT_NEAR(split.omega(81) * split.omega(81), 50.0, 1e-12);
 }
 
-// Eq. 2.7e: the split's modes give reduced operators with exact zeros between the classes, where the
-// projection's own round-off was (checked below 1e-13 of the largest entry before it is dropped).
+// Eq. 2.7e: the split's modes give reduced operators with exact zeros between the classes, where the whole
+// projection has its round-off (below 1e-13 of the largest entry), and each class's block, summed over its
+// representative DOFs only, equals the whole projection's to round-off (1e-13: another order of the sum).
 TEST(MirrorSplit, ProjectionOnTheClassesIsExactlyBlockDiagonal) {
   const EigenPairs split = split_modes({.count = 60, .max_frequency_hz = {}}, false);
   const std::optional<Eigen::VectorXi> parity = mode_parities(*rail().mirror, split.shapes, 1e-12);
@@ -216,7 +217,7 @@ TEST(MirrorSplit, ProjectionOnTheClassesIsExactlyBlockDiagonal) {
   for (Eigen::Index j = 0; j < 60; ++j)
     for (Eigen::Index i = 0; i < 60; ++i) {
       if ((*parity)(i) == (*parity)(j)) {
-        EXPECT_EQ(model.G(i, j), raw_g(i, j));
+        EXPECT_NEAR(model.G(i, j), raw_g(i, j), 1e-13 * raw_g.cwiseAbs().maxCoeff());
         continue;
       }
       ++across;

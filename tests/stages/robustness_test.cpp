@@ -379,11 +379,13 @@ TEST_P(MirrorSplitInterruptTest, EndingTheParentEndsTheOddClassChild) {
   const pid_t parent = spawn({tool("railmodal-eigs"), "--fe", path("rail.fe.h5"), "--modes", "400",
                               "--solver", "slicing", "--symmetry", "auto", "-o", path("rail.modes.h5")},
                              file("eigs.txt"), {"OPENBLAS_NUM_THREADS=2", "OMP_NUM_THREADS=1"});
+  // The class solves' child (the counts' child before it has ended by then): after the split's message.
   std::vector<pid_t> children;
   ASSERT_TRUE(wait_until(
       [&] {
         children = children_of(parent);
-        return !children.empty() || process_gone(parent);
+        const bool solving = read_text(file("eigs.txt")).find("in two processes") != std::string::npos;
+        return (solving && !children.empty()) || process_gone(parent);
       },
       60.0))
       << read_text(file("eigs.txt"));
