@@ -349,7 +349,8 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
         .count = std::nullopt, .max_frequency_hz = hz(lambda_limit), .count_below_max_frequency = counted[c]};
   }
   log::info("mirror split: ", counted[0], " even and ", counted[1], " odd modes below ", hz(lambda_limit),
-            " Hz, the classes solved ", concurrent_ ? "in two processes" : "one after the other");
+            " Hz (counted in ", clock.lap(), " s), the classes solved ",
+            concurrent_ ? "in two processes" : "one after the other");
   const std::array<EigenPairs, 2> found =
       solve_classes(concurrent_, classes[1].basis.cols(), counted[1], [&](int c) {
         if (counted[c] == 0)
@@ -377,6 +378,7 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
     merged.omega(k) = omega_of(c);
     merged.shapes.col(k).noalias() = classes[c].basis * found[c].shapes.col(next[c]++);
   }
+  log::info("mirror split: the classes solved in ", clock.lap(), " s, merged");
   return merged;
 }
 
