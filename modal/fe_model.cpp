@@ -43,6 +43,14 @@ Eigen::VectorXi vertical_dofs(const Eigen::VectorXi& nodes) {
   return 2 * nodes;
 }
 
+// D_c of the beam (eq. 3.21): (∂/∂x) w at node p is its own DOF θ = 2p + 1, exactly.
+SparseMatrix beam_slope_rows(const Eigen::VectorXi& contact_dofs, Eigen::Index dof_count) {
+  SparseMatrix rows(contact_dofs.size(), dof_count);
+  for (Eigen::Index k = 0; k < contact_dofs.size(); ++k) rows.insert(k, contact_dofs[k] + 1) = 1.0;
+  rows.makeCompressed();
+  return rows;
+}
+
 void check_dofs(const io::ArtifactReader& reader, const std::string& dataset, const Eigen::VectorXi& dofs,
                 Eigen::Index dof_count) {
   for (Eigen::Index i = 0; i < dofs.size(); ++i) {
@@ -71,6 +79,7 @@ FeModel assemble_beam(const mesher::BeamMesh& mesh, const BeamProperties& proper
   fe.Kcw = assemble(mesh, elements, &BeamElementMatrices::Kcw);
   fe.contact_dofs = vertical_dofs(Eigen::VectorXi::Constant(1, mesh.contact_node));
   fe.output_dofs = vertical_dofs(mesh.output_nodes);
+  fe.contact_convection = beam_slope_rows(fe.contact_dofs, fe.M.rows());
   fe.nodes = Eigen::MatrixXd::Zero(mesh.node_count(), 3);
   fe.nodes.col(0) = mesh.x;
   return fe;
@@ -180,6 +189,7 @@ void write_fe_model(const FeModel& fe, io::ArtifactWriter& writer) {
   }
   if (fe.nodes.rows() > 0) writer.write("nodes/xyz", fe.nodes, "m");
   if (fe.centrifugal_load.size() > 0) writer.write("loads/centrifugal", fe.centrifugal_load, "N s^2/m^2");
+  if (fe.contact_convection.rows() > 0) writer.write("matrices/Dc", fe.contact_convection, "1/m");
   writer.set_attribute("", "model", fe.model);
   writer.set_attribute("", "n_dofs", static_cast<long long>(fe.dof_count()));
 }
@@ -225,6 +235,8 @@ FeModel read_fe_model(const std::filesystem::path& path) {
     fe.nodes = reader.read_matrix("nodes/xyz", n / per_node, 3);
   }
   if (reader.has("loads/centrifugal")) fe.centrifugal_load = reader.read_vector("loads/centrifugal", n);
+  if (reader.has("matrices/Dc"))
+    fe.contact_convection = reader.read_sparse("matrices/Dc", fe.contact_dofs.size(), n);
   return fe;
 }
 

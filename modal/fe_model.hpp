@@ -27,8 +27,9 @@ using SparseMatrix = Eigen::SparseMatrix<double>;  // CSC
 inline constexpr const char* kFeSchema = "railmodal.fe";
 // Version 2 adds the optional mirror map (dofs/mirror, dofs/mirror_sign), version 3 the node coordinates
 // (nodes/xyz, the rigid-body fields' support), version 4 the optional centrifugal load (loads/centrifugal,
-// the wheelset); versions 1 to 3 are still read.
-inline constexpr int kFeSchemaVersion = 4;
+// the wheelset), version 5 the convective rows at the loaded DOFs (matrices/Dc, eq. 3.18); versions 1 to 4
+// are still read (without Dc).
+inline constexpr int kFeSchemaVersion = 5;
 inline constexpr int kFeOldestReadableVersion = 1;
 inline constexpr const char* kBeamModel = "beam1d_moving_frame";
 
@@ -43,12 +44,18 @@ struct FeModel {
   Eigen::MatrixXd nodes;
   // The steady load per unit V² (eq. 3.12): the wheelset's centrifugal load is V² f_c; empty for the rail.
   Eigen::VectorXd centrifugal_load;
+  // D_c (n_c x n_dofs, eq. 3.18): row k gives (d·∇)w at the loaded DOF contact_dofs[k], d the convection
+  // direction of G (modal/solid_element.hpp: e_x for the rail, the spin field for the wheelset), so that the
+  // material velocity there is ẇ − V D_c q (eq. 3.20); empty (0 x 0) when absent (an artifact before
+  // version 5).
+  SparseMatrix contact_convection;
 
   Eigen::Index dof_count() const { return M.rows(); }
 };
 
 // Cyclic (or open) assembly of the Hermite beam elements over the mesh (eq. 2.5);
-// contact DOF = w of the contact node, output DOFs = w of the output nodes.
+// contact DOF = w of the contact node, output DOFs = w of the output nodes; D_c picks θ = ∂w/∂x of the
+// contact node (eq. 3.21: exact, the Hermite field is C¹).
 FeModel assemble_beam(const mesher::BeamMesh& mesh, const BeamProperties& properties);
 
 // K_eq(V) = K + Kw − V² A + V Kcw, the whole stiffness of eq. (R) (non-symmetric for V c ≠ 0).

@@ -59,19 +59,21 @@ ReducedModel ReducedModel::leading(Eigen::Index m) const {
     throw InputError("reduced model: " + std::to_string(m) + " modes requested, " +
                      std::to_string(mode_count()) + " available");
   }
-  return {omega.head(m),
-          zeta.head(m),
-          G.topLeftCorner(m, m),
-          A.topLeftCorner(m, m),
-          Cw.topLeftCorner(m, m),
-          Kcw.topLeftCorner(m, m),
-          contact_rows.leftCols(m),
-          output_rows.leftCols(m),
-          contact_dofs,
-          output_dofs,
-          centrifugal_load.size() > 0 ? Eigen::VectorXd(centrifugal_load.head(m)) : Eigen::VectorXd(),
-          rigid.size() > 0 ? Eigen::VectorXi(rigid.head(m)) : Eigen::VectorXi(),
-          Kw.size() > 0 ? Eigen::MatrixXd(Kw.topLeftCorner(m, m)) : Eigen::MatrixXd()};
+  return {
+      omega.head(m),
+      zeta.head(m),
+      G.topLeftCorner(m, m),
+      A.topLeftCorner(m, m),
+      Cw.topLeftCorner(m, m),
+      Kcw.topLeftCorner(m, m),
+      contact_rows.leftCols(m),
+      output_rows.leftCols(m),
+      contact_dofs,
+      output_dofs,
+      centrifugal_load.size() > 0 ? Eigen::VectorXd(centrifugal_load.head(m)) : Eigen::VectorXd(),
+      rigid.size() > 0 ? Eigen::VectorXi(rigid.head(m)) : Eigen::VectorXi(),
+      Kw.size() > 0 ? Eigen::MatrixXd(Kw.topLeftCorner(m, m)) : Eigen::MatrixXd(),
+      contact_convection.size() > 0 ? Eigen::MatrixXd(contact_convection.leftCols(m)) : Eigen::MatrixXd()};
 }
 
 const char* to_string(ModalBase base) {
@@ -102,20 +104,22 @@ ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::Ve
   auto projected = [&](const SparseMatrix& x, const char* what) {
     return parity ? project_by_class(x, phi, *parity, *fe.mirror, what) : project_sparse(x, phi);
   };
-  return ReducedModel{modes.omega,
-                      zeta,
-                      projected(fe.G, "G"),
-                      projected(fe.A, "A"),
-                      projected(fe.Cw, "Cw"),
-                      projected(fe.Kcw, "Kcw"),
-                      rows_at(phi, fe.contact_dofs),
-                      rows_at(phi, fe.output_dofs),
-                      fe.contact_dofs,
-                      fe.output_dofs,
-                      fe.centrifugal_load.size() > 0 ? Eigen::VectorXd(phi.transpose() * fe.centrifugal_load)
-                                                     : Eigen::VectorXd(),
-                      Eigen::VectorXi(),
-                      base == ModalBase::free ? projected(fe.Kw, "Kw") : Eigen::MatrixXd()};
+  return ReducedModel{
+      modes.omega,
+      zeta,
+      projected(fe.G, "G"),
+      projected(fe.A, "A"),
+      projected(fe.Cw, "Cw"),
+      projected(fe.Kcw, "Kcw"),
+      rows_at(phi, fe.contact_dofs),
+      rows_at(phi, fe.output_dofs),
+      fe.contact_dofs,
+      fe.output_dofs,
+      fe.centrifugal_load.size() > 0 ? Eigen::VectorXd(phi.transpose() * fe.centrifugal_load)
+                                     : Eigen::VectorXd(),
+      Eigen::VectorXi(),
+      base == ModalBase::free ? projected(fe.Kw, "Kw") : Eigen::MatrixXd(),
+      fe.contact_convection.rows() > 0 ? Eigen::MatrixXd(fe.contact_convection * phi) : Eigen::MatrixXd()};
 }
 
 Eigen::MatrixXd modal_stiffness(const ReducedModel& model, double speed) {
@@ -181,6 +185,8 @@ void write_modes(const EigenPairs& modes, const ModeQuality& quality, const Redu
   if (model.Kw.size() > 0) writer.write("reduced/Kw", model.Kw, "1/s^2");
   writer.write("reduced/contact_rows", model.contact_rows, "1/sqrt(kg)");
   writer.write("reduced/output_rows", model.output_rows, "1/sqrt(kg)");
+  if (model.contact_convection.size() > 0)
+    writer.write("reduced/contact_convection", model.contact_convection, "1/(m sqrt(kg))");
   if (model.centrifugal_load.size() > 0)
     writer.write("reduced/centrifugal_load", model.centrifugal_load, "N s^2/(m^2 sqrt(kg))");
   writer.write("dofs/contact", model.contact_dofs, "index");
@@ -243,6 +249,9 @@ ReducedModel read_reduced_model(const std::filesystem::path& path, Eigen::Index 
   model.output_dofs = reader.read_index_vector("dofs/output");
   model.contact_rows = leading_columns(reader, "reduced/contact_rows", model.contact_dofs.size(), modes);
   model.output_rows = leading_columns(reader, "reduced/output_rows", model.output_dofs.size(), modes);
+  if (reader.has("reduced/contact_convection"))
+    model.contact_convection =
+        leading_columns(reader, "reduced/contact_convection", model.contact_dofs.size(), modes);
   if (reader.has("rigid")) model.rigid = reader.read_index_vector("rigid", stored).head(modes);
   if (reader.has("reduced/centrifugal_load"))
     model.centrifugal_load = reader.read_vector("reduced/centrifugal_load", stored).head(modes);

@@ -25,8 +25,9 @@ inline constexpr const char* kModesSchema = "railmodal.modes";
 // Version 2: `backward_error` (η) and `relative_residual` (ρ, version 1 stored η under that name) with
 // `round_off_floor`; version 3: `zero_backward_error` (β), `rigid_content` (c), `rigid` and the root
 // attribute `rigid_mode_count` (eqs. 2.7b–2.7d); version 4: the root attribute `base` and, for a free
-// base, `reduced/Kw` (eq. 2.8a). Versions 1 to 3 (all with Kw in the base) are still read.
-inline constexpr int kModesSchemaVersion = 4;
+// base, `reduced/Kw` (eq. 2.8a); version 5: `reduced/contact_convection` (D_c Φ, eq. 3.22) when the FE
+// artifact has D_c. Versions 1 to 4 are still read (1 to 3 all with Kw in the base; before 5 without D_c Φ).
+inline constexpr int kModesSchemaVersion = 5;
 inline constexpr int kModesOldestReadableVersion = 1;
 
 // What the base modes diagonalise (eq. 2.8a): K + Kw (the rail on its bed, the wheelset on its
@@ -49,6 +50,9 @@ struct ReducedModel {
   Eigen::VectorXi rigid;
   // ΦᵀKwΦ (m x m) when the base is free (eq. 2.8a); empty when Kw is in the base (diag(ω²) holds it).
   Eigen::MatrixXd Kw;
+  // D_c Φ (n_c x m, eq. 3.22): the convective derivative (d·∇) of the modes at the loaded DOFs, the material
+  // velocity there ẇ − V D_c Φ η (eq. 3.20); empty when the FE artifact had no D_c (before its version 5).
+  Eigen::MatrixXd contact_convection;
 
   ModalBase base() const { return Kw.size() > 0 ? ModalBase::free : ModalBase::attached; }
   Eigen::Index mode_count() const { return omega.size(); }

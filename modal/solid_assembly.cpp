@@ -193,6 +193,36 @@ FaceCoordinates face_coordinates(const mesher::RailMesh& mesh, Eigen::Index face
   return x;
 }
 
+// D_c of eq. 3.18: for each loaded DOF 3p + i, (d·∇) of component i at node p. A C⁰ field's gradient is
+// one-sided at a node shared by several hexahedra; D_c takes the mean of their values (eq. 3.19): exact for
+// any field the elements all represent exactly (then the values agree), and for a field they do not (the
+// curved sections' quadratics), the elements' interpolation errors of opposite sign on the two sides of a
+// section cancel to first order where the neighbouring layers are alike (the rail's graded mesh is uniform
+// about x = 0, the wheelset's stations are).
+template <class Coordinates>
+SparseMatrix contact_convection_rows(const Eigen::VectorXi& contact_dofs, Eigen::Index dof_count,
+                                     const mesher::Hex20Connectivity& hexahedra, Coordinates coordinates,
+                                     const ConvectionDirection& d) {
+  std::vector<Eigen::Triplet<double>> entries;
+  for (Eigen::Index k = 0; k < contact_dofs.size(); ++k) {
+    const int node = contact_dofs[k] / 3, component = contact_dofs[k] % 3;
+    std::map<int, double> row;  // node → Σ_e d·∇N of its shape function at `node`
+    int elements = 0;
+    for (Eigen::Index e = 0; e < hexahedra.rows(); ++e)
+      for (int a = 0; a < 20; ++a) {
+        if (hexahedra(e, a) != node) continue;
+        const Eigen::Matrix<double, 20, 1> g = convective_gradient_at_node(coordinates(e), a, d, e);
+        for (int b = 0; b < 20; ++b) row[hexahedra(e, b)] += g[b];
+        ++elements;
+      }
+    if (elements == 0) throw InputError(log::cat("mesh: the loaded node ", node, " is in no hexahedron"));
+    for (const auto& [q, sum] : row) entries.emplace_back(k, 3 * q + component, sum / elements);
+  }
+  SparseMatrix rows(contact_dofs.size(), dof_count);
+  rows.setFromTriplets(entries.begin(), entries.end());
+  return rows;
+}
+
 }  // namespace
 
 void validate(const WinklerBed& bed, const std::string& source) {
@@ -240,6 +270,9 @@ FeModel assemble_rail(const mesher::RailMesh& mesh, const SolidMaterial& materia
   // 3. Loaded and output DOFs: all three components of the contact node and of each output node.
   fe.contact_dofs = dofs_of(Eigen::VectorXi::Constant(1, mesh.contact_node));
   fe.output_dofs = dofs_of(mesh.output_nodes);
+  fe.contact_convection = contact_convection_rows(
+      fe.contact_dofs, fe.dof_count(), mesh.elements,
+      [&](Eigen::Index e) { return mesh.element_coordinates(e); }, ConvectionDirection{});
   // 4. The mirror map when the nodes are symmetric about y = 0 (a mirror-meshed section, eq. 2.6i): to
   //    1e-9 of the mesh's extent, where the mesher's images agree to round-off.
   fe.mirror = mirror_map_of_nodes(mesh.nodes, 1e-9);
@@ -436,6 +469,9 @@ FeModel assemble_wheelset(const mesher::StoredWheelsetMesh& stored, const SolidM
   // 4. Loaded DOFs: x, y, z of the left, then the right contact node; the mirror map y → −y.
   fe.contact_dofs = dofs_of(Eigen::Vector2i(mesh.contact_nodes[0], mesh.contact_nodes[1]));
   fe.output_dofs = Eigen::VectorXi(0);
+  fe.contact_convection = contact_convection_rows(
+      fe.contact_dofs, fe.dof_count(), mesh.hexahedra,
+      [&](Eigen::Index e) { return mesh.hex_coordinates(e); }, spin);
   fe.mirror = mirror_map_of_nodes(mesh.nodes, 1e-9);
   fe.nodes = mesh.nodes;
 

@@ -169,6 +169,17 @@ Eigen::Matrix<double, 15, 15> stress_stiffness(const Eigen::Matrix<double, 15, 3
   return integrate_stress_stiffness<15>(x, u, material, element, wedge15_points());
 }
 
+Eigen::Matrix<double, 20, 1> convective_gradient_at_node(const HexCoordinates& x, int local,
+                                                         const ConvectionDirection& d, long element) {
+  const auto& r = mesher::kHex20Reference[static_cast<std::size_t>(local)];
+  const mesher::Hex20Shape s = mesher::hex20_shape(r[0], r[1], r[2]);
+  const Eigen::Matrix3d J = s.dN.transpose() * x;  // as at a Gauss point (eq. 1.5)
+  const double det = J.determinant();
+  if (!(det > 0.0)) fail("solid element", element, "non-positive Jacobian determinant at a node", det);
+  const Eigen::Matrix<double, 20, 3> dNx = s.dN * J.inverse().transpose();
+  return dNx * d.at(x.row(local).transpose());
+}
+
 Matrix60d expand_to_dofs(const Matrix20d& scalar, double factor) {
   Matrix60d m = Matrix60d::Zero();
   for (int a = 0; a < 20; ++a)

@@ -70,6 +70,12 @@ SolidIntegrals<15> solid_element_matrices(const Eigen::Matrix<double, 15, 3>& x,
                                           const SolidMaterial& material, long element,
                                           const ConvectionDirection& d);
 
+// d·∇N_a (a = 0..19) at the hexahedron's own node `local` (0..19, gmsh order), d taken there: the row of
+// the convective derivative (d·∇)w at that node from this element's field (eq. 3.18). NumericalError naming
+// `element` if det J ≤ 0 at the node.
+Eigen::Matrix<double, 20, 1> convective_gradient_at_node(const HexCoordinates& x, int local,
+                                                         const ConvectionDirection& d, long element);
+
 // The geometric (stress) stiffness of the element under the prestress of its nodal displacements u (rows:
 // nodes, columns: x, y, z), eq. 3.16: ∫ (∇N) σ(u) (∇N)ᵀ dV with σ = D ε(u), scalar (it acts on each
 // component alike). Same quadrature as solid_element_matrices.

@@ -75,6 +75,11 @@ void subtract_modal_flexibility(const ReducedModel& model, double speed, const M
   correction.modal_contact = model.contact_rows * eta;
   correction.contact = correction.full_contact - correction.modal_contact;
   correction.output = correction.full_output - model.output_rows * eta;
+  // Eq. 5.11: D_c X̂ = D_c K_eq⁻¹B − (D_c Φ) K̃⁻¹ Φ_cᵀ, the modal part from the modes' own rows.
+  if (correction.full_contact_convection.size() > 0 && model.contact_convection.size() > 0)
+    correction.contact_convection = correction.full_contact_convection - model.contact_convection * eta;
+  else
+    correction.contact_convection.resize(0, 0);
   correction.identity_error =
       (correction.modal_contact + correction.contact - correction.full_contact).norm() /
       correction.full_contact.norm();
@@ -211,6 +216,8 @@ StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model,
   correction.static_solve_residual = solution.relative_residual;
   correction.full_contact = solution.displacements(fe.contact_dofs, Eigen::all);
   correction.full_output = solution.displacements(fe.output_dofs, Eigen::all);
+  if (fe.contact_convection.rows() > 0)
+    correction.full_contact_convection = fe.contact_convection * solution.displacements;  // eq. 5.10
   // Modal static flexibility, eq. 5.1 second term; the series, eq. 5.8.
   correction.zero_fields = fields;
   const ModalFlexibility modal(model, speed, fields);
@@ -260,6 +267,10 @@ void write_static_correction(const StaticCorrection& correction, io::ArtifactWri
   writer.write("full_static/contact", correction.full_contact, "m/N");
   writer.write("full_static/output", correction.full_output, "m/N");
   writer.write("modal_static/contact", correction.modal_contact, "m/N");
+  if (correction.has_convection()) {
+    writer.write("residual_flexibility/contact_convection", correction.contact_convection, "1/N");
+    writer.write("full_static/contact_convection", correction.full_contact_convection, "1/N");
+  }
   if (correction.has_series()) {
     writer.write("residual_series/first_order", correction.first_order, "m s/N");
     writer.write("residual_series/second_order", correction.second_order, "m s^2/N");
@@ -294,6 +305,10 @@ StaticCorrection read_static_correction(const std::filesystem::path& path) {
   correction.full_contact = reader.read_matrix("full_static/contact", n_c, n_c);
   correction.full_output = reader.read_matrix("full_static/output", correction.output.rows(), n_c);
   correction.modal_contact = reader.read_matrix("modal_static/contact", n_c, n_c);
+  if (reader.has("residual_flexibility/contact_convection")) {
+    correction.contact_convection = reader.read_matrix("residual_flexibility/contact_convection", n_c, n_c);
+    correction.full_contact_convection = reader.read_matrix("full_static/contact_convection", n_c, n_c);
+  }
   if (reader.has("residual_series/first_order")) {
     correction.first_order = reader.read_matrix("residual_series/first_order", n_c, n_c);
     correction.second_order = reader.read_matrix("residual_series/second_order", n_c, n_c);

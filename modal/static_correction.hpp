@@ -26,9 +26,10 @@ namespace railmodal::modal {
 
 inline constexpr const char* kStaticSchema = "railmodal.static";
 // 2: full_static/output (truncation without a new solve); 3: the root attribute zero_frequency_fields (a free
-// base's six rigid modes hold one zero field, eq. 5.5a); 4: residual_series/ (eq. 5.7).
-// Versions 2 and 3 are still read (without the series).
-inline constexpr int kStaticSchemaVersion = 4;
+// base's six rigid modes hold one zero field, eq. 5.5a); 4: residual_series/ (eq. 5.7); 5: the residual
+// fields' convective rows (residual_flexibility/contact_convection, full_static/contact_convection, eqs.
+// 5.10–5.11). Versions 2 to 4 are still read (2 and 3 without the series, all without the rows).
+inline constexpr int kStaticSchemaVersion = 5;
 inline constexpr int kStaticOldestReadableVersion = 2;
 
 struct StaticCorrection {
@@ -42,6 +43,12 @@ struct StaticCorrection {
   Eigen::MatrixXd full_contact;   // (K_eq⁻¹ B)_c: the physical static flexibility at the loaded DOFs
   Eigen::MatrixXd full_output;    // (K_eq⁻¹ B)_o: the same at the output DOFs
   Eigen::MatrixXd modal_contact;  // Φ_c K̃⁻¹ Φ_cᵀ: what the m modes alone give
+  // D_c X̂ (n_c x n_c, 1/N, eq. 5.10): the convective derivative at the loaded DOFs of the residual fields
+  // X̂ = K_eq⁻¹B − Φ K̃⁻¹ Φ_cᵀ, so that the residual's material velocity there is −V D_c X̂ f (eq. 3.20); and
+  // D_c K_eq⁻¹B, its part that does not depend on m (truncation, eq. 5.11). Empty when the FE model or the
+  // modes have no D_c (before their versions 5) or from a static artifact before version 5.
+  Eigen::MatrixXd contact_convection, full_contact_convection;
+  bool has_convection() const { return contact_convection.size() > 0; }
   // The residual's series in s at the loaded DOFs (eq. 5.7): R₁ (m s/N) and R₂ (m s²/N). Empty when made
   // without the mode shapes, by truncation (eq. 5.3 needs no shapes, eq. 5.8 does) or from a version 2 or 3
   // file.
@@ -87,7 +94,8 @@ StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model,
 
 // R for the modes of `model` (the first m of those the correction was made with, or any other m of the
 // same FE model) from the physical flexibility (K_eq⁻¹B)_c,o the correction carries, which does not
-// depend on m (eq. 5.3): truncation needs no new static solve. InputError if the speed differs. The series
+// depend on m (eq. 5.3): truncation needs no new static solve; D_c X̂ likewise (eq. 5.11) when both the
+// correction and the modes have their convective rows. InputError if the speed differs. The series
 // is dropped (it needs the residual fields, eq. 5.8), unless m is the correction's own.
 StaticCorrection truncated_correction(const StaticCorrection& correction, const ReducedModel& model,
                                       double speed);

@@ -43,23 +43,48 @@ void require_correction_of(const ModalBodyData& body, double speed, const char* 
 // (−0.012 1/s² on the quick wheelset, a spurious real pair ±0.11 1/s; −1.4e-7 on the paper one), while a
 // rigid rotation of the axisymmetric wheelset in its bearings meets no stiffness at any speed — so that the
 // spin's zero eigenvalues are exact and its Jordan block the one the integrators step.
-std::unique_ptr<DenseSecondOrderSystem> wheelset_system(const ModalBodyData& body, double speed) {
+// InputError unless the body has the convective rows of its modes and, if corrected, of its correction.
+void require_convection_of(const ModalBodyData& body, const char* what) {
+  if (body.model.contact_convection.rows() != body.model.contact_rows.rows())
+    throw InputError(log::cat(what, ": the modes have no convective rows D_c Φ (eq. 3.22)"));
+  if (body.correction && !body.correction->has_convection())
+    throw InputError(log::cat(what, ": the static correction has no convective rows D_c X̂ (eq. 5.10)"));
+}
+
+// A body's outputs (eq. 6.160): the contact points' displacements Φ_c η + R f and, with the convective
+// velocity, their convective derivatives D_c Φ η + D_c X̂ f below them, in the model frame: a rail's turned
+// by its axes T_s (eq. 6.131), the wheelset's as they are (its FE frame is the model's).
+struct BodyOutputs {
+  MatrixXd rows, correction;  // Y (ny x m), R (ny x nl)
+};
+BodyOutputs body_outputs(const ModalBodyData& body, bool convective, const Eigen::Matrix3d* rail_axes) {
+  const auto turned = [&](const MatrixXd& rows) -> MatrixXd { return rail_axes ? *rail_axes * rows : rows; };
+  const auto turned_flexibility = [&](const MatrixXd& f) -> MatrixXd {
+    return rail_axes ? in_rail_frame(f, *rail_axes) : f;
+  };
+  const modal::ReducedModel& m = body.model;
+  const Index n = m.contact_rows.rows();
+  BodyOutputs out{MatrixXd(convective ? 2 * n : n, m.mode_count()), MatrixXd()};
+  out.rows.topRows(n) = turned(m.contact_rows);
+  if (convective) out.rows.bottomRows(n) = turned(m.contact_convection);
+  if (!body.correction) return out;
+  out.correction.resize(out.rows.rows(), n);
+  out.correction.topRows(n) = turned_flexibility(body.correction->contact);
+  if (convective) out.correction.bottomRows(n) = turned_flexibility(body.correction->contact_convection);
+  return out;
+}
+
+std::unique_ptr<DenseSecondOrderSystem> wheelset_system(const ModalBodyData& body, double speed,
+                                                        bool convective) {
   modal::ReducedModel model = body.model;
   for (const Index r : model.rigid_modes()) model.omega(r) = 0.0;
   MatrixXd stiffness = modal::modal_stiffness(model, speed);
   for (const Index r : model.rigid_modes()) stiffness.col(r).setZero();
-  const MatrixXd rows = model.contact_rows;
+  BodyOutputs outputs = body_outputs(body, convective, nullptr);
+  const MatrixXd load = outputs.rows.topRows(6).transpose();
   return std::make_unique<DenseSecondOrderSystem>(MatrixXd(), modal::modal_damping(model, speed),
-                                                  std::move(stiffness), rows.transpose(), rows,
-                                                  body.correction ? body.correction->contact : MatrixXd());
-}
-
-// A rail's rows in the model frame: T Φ_c, its correction T R Tᵀ (eq. 6.131).
-MatrixXd rail_rows(const ModalBodyData& rail, const Eigen::Matrix3d& axes) {
-  return axes * rail.model.contact_rows;
-}
-MatrixXd rail_correction(const ModalBodyData& rail, const Eigen::Matrix3d& axes) {
-  return rail.correction ? in_rail_frame(rail.correction->contact, axes) : MatrixXd();
+                                                  std::move(stiffness), load, std::move(outputs.rows),
+                                                  std::move(outputs.correction));
 }
 
 }  // namespace
@@ -69,7 +94,9 @@ MatrixXd in_rail_frame(const MatrixXd& flexibility, const Eigen::Matrix3d& axes)
 }
 
 WheelsetTrackModel::WheelsetTrackModel(const ModalBodyData& wheelset, const ModalBodyData& rail,
-                                       const contact::WheelsetQuasiStaticState& state, double speed) {
+                                       const contact::WheelsetQuasiStaticState& state, double speed,
+                                       bool convective_velocity)
+    : convective_(convective_velocity) {
   if (wheelset.model.contact_rows.rows() != 6)
     throw InputError(log::cat("wheelset modes: ", wheelset.model.contact_rows.rows(),
                               " contact DOFs, expected 6 (x, y, z of both contact nodes)"));
@@ -78,14 +105,20 @@ WheelsetTrackModel::WheelsetTrackModel(const ModalBodyData& wheelset, const Moda
                               " contact DOFs, expected 3 (x, y, z of the contact node)"));
   require_correction_of(wheelset, speed, "wheelset");
   require_correction_of(rail, speed, "rail");
-  wheelset_ = wheelset_system(wheelset, speed);
-  const MatrixXd left_rows = rail_rows(rail, state.left.rail_axes);
-  left_rail_ = std::make_unique<DenseSecondOrderSystem>(
-      MatrixXd(), modal::modal_damping(rail.model, speed), modal::modal_stiffness(rail.model, speed),
-      left_rows.transpose(), left_rows, rail_correction(rail, state.left.rail_axes));
-  const MatrixXd right_rows = rail_rows(rail, state.right.rail_axes);
-  right_rail_ = std::make_unique<BodySystem>(*left_rail_, right_rows.transpose(), right_rows,
-                                             rail_correction(rail, state.right.rail_axes));
+  if (convective_velocity) {
+    require_convection_of(wheelset, "wheelset");
+    require_convection_of(rail, "rail");
+  }
+  wheelset_ = wheelset_system(wheelset, speed, convective_velocity);
+  BodyOutputs left = body_outputs(rail, convective_velocity, &state.left.rail_axes);
+  const MatrixXd left_load = left.rows.topRows(3).transpose();
+  left_rail_ = std::make_unique<DenseSecondOrderSystem>(MatrixXd(), modal::modal_damping(rail.model, speed),
+                                                        modal::modal_stiffness(rail.model, speed), left_load,
+                                                        std::move(left.rows), std::move(left.correction));
+  BodyOutputs right = body_outputs(rail, convective_velocity, &state.right.rail_axes);
+  const MatrixXd right_load = right.rows.topRows(3).transpose();
+  right_rail_ = std::make_unique<BodySystem>(*left_rail_, right_load, std::move(right.rows),
+                                             std::move(right.correction));
   bodies_ = std::make_unique<CoupledBodies>(
       std::vector<std::reference_wrapper<const SecondOrderSystem>>{*wheelset_, *left_rail_, *right_rail_});
 }
@@ -93,12 +126,17 @@ WheelsetTrackModel::WheelsetTrackModel(const ModalBodyData& wheelset, const Moda
 WheelsetTrackModel::SideRows WheelsetTrackModel::rows(Side side) const {
   const Index rail = side == Side::left ? left_rail : right_rail;
   const CoupledBodies& b = *bodies_;
-  return {b.output_offset(wheelset) + wheel_offset(side),
-          b.velocity_offset(wheelset) + wheel_offset(side),
-          b.output_offset(rail),
-          b.velocity_offset(rail),
-          b.load_offset(wheelset) + wheel_offset(side),
-          b.load_offset(rail)};
+  SideRows r{b.output_offset(wheelset) + wheel_offset(side),
+             b.velocity_offset(wheelset) + wheel_offset(side),
+             b.output_offset(rail),
+             b.velocity_offset(rail),
+             b.load_offset(wheelset) + wheel_offset(side),
+             b.load_offset(rail)};
+  if (convective_) {  // below the displacements (eq. 6.160)
+    r.wheel_convection = r.wheel_displacement + 6;
+    r.rail_convection = r.rail_displacement + 3;
+  }
+  return r;
 }
 
 namespace {
@@ -231,18 +269,24 @@ void WheelRailContacts::solve(double t, const VectorXd& free_outputs, const Matr
   Vector6d au, av, mean, f;
   for (int s = 0; s < 2; ++s) {
     const auto& rows = sides_[s]->rows;
+    // The wheel's material velocity relative to the rail's of the outputs `at` gives (eq. 6.162): the
+    // contact nodes' z_w − z_r and, for the Eulerian meshes, the convective parts −V (c_w − c_r).
+    const auto material_velocity = [&](const auto& at) {
+      auto v = (at(rows.wheel_velocity) - at(rows.rail_velocity)).eval();
+      if (rows.wheel_convection >= 0) v -= speed_ * (at(rows.wheel_convection) - at(rows.rail_convection));
+      return v;
+    };
     for (int j = 0; j < 2; ++j) {
       const auto& loads = sides_[j]->rows;
       const auto dp = [&](Index out) -> Eigen::Matrix3d {
         return feedthrough.block<3, 3>(out, loads.rail_load) - feedthrough.block<3, 3>(out, loads.wheel_load);
       };
       jd.block<3, 3>(3 * s, 3 * j) = dp(rows.wheel_displacement) - dp(rows.rail_displacement);
-      jv.block<3, 3>(3 * s, 3 * j) = dp(rows.wheel_velocity) - dp(rows.rail_velocity);
+      jv.block<3, 3>(3 * s, 3 * j) = material_velocity(dp);
     }
-    au.segment<3>(3 * s) =
-        free_outputs.segment<3>(rows.wheel_displacement) - free_outputs.segment<3>(rows.rail_displacement);
-    av.segment<3>(3 * s) =
-        free_outputs.segment<3>(rows.wheel_velocity) - free_outputs.segment<3>(rows.rail_velocity);
+    const auto free = [&](Index out) -> Eigen::Vector3d { return free_outputs.segment<3>(out); };
+    au.segment<3>(3 * s) = free(rows.wheel_displacement) - free(rows.rail_displacement);
+    av.segment<3>(3 * s) = material_velocity(free);
     mean.segment<3>(3 * s) = sides_[s]->mean_force;
     f.segment<3>(3 * s) = mean.segment<3>(3 * s) + forces.segment<3>(rows.rail_load);  // the last forces
     sides_[s]->roughness_now = sides_[s]->roughness(speed_ * t);

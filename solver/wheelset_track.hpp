@@ -71,20 +71,29 @@ class WheelsetTrackModel {
   static constexpr Index wheelset = 0, left_rail = 1, right_rail = 2;
 
   // InputError when the wheelset does not have the six contact DOFs, the rail not three, or a correction
-  // is for another mode count or speed.
+  // is for another mode count or speed. With `convective_velocity` each body also outputs the convective
+  // derivative (d·∇)w of its contact points (D_c Φ η + D_c X̂ f, model frame, eqs. 6.160–6.161), for the
+  // material velocities of the contact solve (6.162); InputError if a body's modes or correction lack their
+  // convective rows (modal::ReducedModel::contact_convection, modal::StaticCorrection::contact_convection).
   WheelsetTrackModel(const ModalBodyData& wheelset, const ModalBodyData& rail,
-                     const contact::WheelsetQuasiStaticState& state, double speed);
+                     const contact::WheelsetQuasiStaticState& state, double speed,
+                     bool convective_velocity = false);
 
   const CoupledBodies& bodies() const { return *bodies_; }
+  bool convective_velocity() const { return convective_; }
   // The rows of body b's outputs (in the stacked layout of CoupledBodies) and loads for a side: the
   // contact point's displacement, velocity and force components x, y, z.
   struct SideRows {
     Index wheel_displacement, wheel_velocity, rail_displacement, rail_velocity;  // first of 3 outputs
     Index wheel_load, rail_load;                                                 // first of 3 loads
+    // (d·∇)w of the wheel's and the rail's contact point (first of 3 outputs); −1 without the convective
+    // velocity.
+    Index wheel_convection = -1, rail_convection = -1;
   };
   SideRows rows(contact::Side side) const;
 
  private:
+  bool convective_;
   std::unique_ptr<DenseSecondOrderSystem> wheelset_, left_rail_;
   std::unique_ptr<BodySystem> right_rail_;
   std::unique_ptr<CoupledBodies> bodies_;
@@ -95,7 +104,9 @@ class WheelsetTrackModel {
 using RailRoughness = std::function<double(double rolled_distance)>;
 
 // The two contacts as the coupled integrators' load (eq. 6.134): at each time, the forces F_left, F_right
-// on the rails that satisfy the contact law with the outputs y = y_free + D f the scheme gives, solved by
+// on the rails that satisfy the contact law with the outputs y = y_free + D f the scheme gives (the relative
+// velocity that of the material, Δv = z_w − z_r − V (c_w − c_r), when the model outputs the convective
+// derivatives c, eq. 6.162; that of the contact nodes otherwise), solved by
 // Newton's method on the six force components (the normal part's Jacobian exact, the creep part's the
 // linear theory's bound, eq. 6.135; under the linearised law the Jacobian is exact, so one Newton step
 // solves it and a second evaluation confirms it). The loads the bodies see are the deviations from F̄

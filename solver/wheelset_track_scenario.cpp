@@ -30,7 +30,7 @@ const std::vector<toml_keys::Key>& scenario_keys() {
       {"roughness", {"left", "right"}},
       {"contact",
        {"wheel_profile", "rail_profile", "friction", "creep", "law", "attack_angle", "hertz_radii",
-        "lateral_displacement", "rail_load"}},
+        "lateral_displacement", "rail_load", "convective_velocity"}},
       {"time", {"end", "step", "output_interval"}},
   };
   return keys;
@@ -104,6 +104,7 @@ WheelsetTrackScenario read_wheelset_track_scenario(const std::filesystem::path& 
   s.lateral_displacement = optional_number(contact, "contact", "lateral_displacement", file).value_or(0.0);
   s.rail_load = contact["rail_load"] ? positive_number(contact, "contact", "rail_load", file)
                                      : 2.0 * RigidWheel{}.preload;  // DATA.md §1: 120 kN
+  s.convective_velocity = optional_bool(contact, "contact", "convective_velocity", file).value_or(true);
   const toml::table& time = section_table(root, "time", file);
   s.grid.t_end = positive_number(time, "time", "end", file);
   s.grid.step = positive_number(time, "time", "step", file);
@@ -134,7 +135,8 @@ nlohmann::json to_json(const WheelsetTrackScenario& s) {
         {"attack_angle", s.attack_angle},
         {"hertz_radii", s.hertz_radii == contact::HertzRadiiSource::geometry ? "geometry" : "nominal"},
         {"lateral_displacement", s.lateral_displacement},
-        {"rail_load", s.rail_load}}},
+        {"rail_load", s.rail_load},
+        {"convective_velocity", s.convective_velocity}}},
       {"time", {{"end", s.grid.t_end}, {"step", s.grid.step}, {"output_interval", s.grid.output_interval}}}};
 }
 
@@ -150,6 +152,20 @@ ModalBodyData read_modal_body(const BodyFiles& files, double speed, const std::s
     inputs.push_back(files.correction);
   }
   return body;
+}
+
+void require_convective_rows(const BodyFiles& files, const ModalBodyData& body, const std::string& what) {
+  const std::string off = " (or set contact.convective_velocity = false)";
+  if (body.model.contact_convection.size() == 0)
+    throw InputError(files.modes.string() + ": " + what +
+                     " modes without convective rows (reduced/contact_convection, modes schema 5): re-run "
+                     "railmodal-assemble and railmodal-eigs for them, then railmodal-static" +
+                     off);
+  if (body.correction && !body.correction->has_convection())
+    throw InputError(files.correction.string() + ": " + what +
+                     " static correction without convective rows (residual_flexibility/contact_convection, "
+                     "static schema 5): re-run railmodal-static on modes of schema 5" +
+                     off);
 }
 
 RailRoughness read_rail_roughness(const std::filesystem::path& file) {

@@ -55,7 +55,8 @@ int main(int argc, char** argv) {
     const solver::WheelsetTrackScenario scenario = solver::read_wheelset_track_scenario(scenario_file);
     const solver::TimeGrid& grid = scenario.grid;
     const bool adaptive = scheme == "dormand-prince";
-    constexpr double outputs_per_sample = 24 + 12;  // displacements, velocities, forces
+    // displacements and velocities (and the convective derivatives' pairs, eq. 6.160), forces
+    const double outputs_per_sample = (scenario.convective_velocity ? 48 : 24) + 12;
     solver::require_feasible(solver::run_size(grid.t_end, adaptive ? grid.output_interval : grid.step,
                                               grid.output_interval, 8.0 * (1.0 + 3.0 * outputs_per_sample)),
                              scenario_file + ": time.end / time.step", "raise time.step or shorten time.end");
@@ -70,7 +71,12 @@ int main(int argc, char** argv) {
     const contact::WheelsetQuasiStaticState state = solver::scenario_quasi_static_state(scenario);
     inputs.insert(inputs.end(), {scenario.wheel_profile, scenario.rail_profile, scenario.left_roughness,
                                  scenario.right_roughness});
-    const solver::WheelsetTrackModel model(wheelset, rail, state, scenario.speed);
+    if (scenario.convective_velocity) {
+      solver::require_convective_rows(scenario.wheelset, wheelset, "wheelset");
+      solver::require_convective_rows(scenario.rail, rail, "rail");
+    }
+    const solver::WheelsetTrackModel model(wheelset, rail, state, scenario.speed,
+                                           scenario.convective_velocity);
     solver::WheelRailContacts contacts(model, state,
                                        {.speed = scenario.speed,
                                         .friction_coefficient = scenario.friction_coefficient,

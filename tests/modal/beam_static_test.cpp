@@ -245,6 +245,47 @@ TEST(StaticCorrectionSeries, TruncationKeepsTheSeriesOnlyAtItsOwnModeCount) {
   EXPECT_THROW(static_correction(d.fe, d.reduced.leading(30), kSpeed, &shapes), InputError);  // 50 shapes
 }
 
+// The convective rows of the static field (eqs. 5.10–5.11): the physical slope under the moving load
+// D_c K_eq⁻¹B against Frýba's closed form (its w' at ξ = 0 by a central difference), and modes plus the
+// residual's rows against a dense LU of K_eq; truncation (5.11) against a correction made at the other m.
+TEST(StaticCorrectionConvection, SlopeUnderTheLoadMatchesFrybaAndModesPlusResidualTheDenseSolve) {
+  const Demonstrator& d = demonstrator();
+  ASSERT_EQ(d.reduced.contact_convection.rows(), 1);
+  const StaticCorrection r = static_correction(d.fe, d.reduced.leading(50), kSpeed);
+  ASSERT_TRUE(r.has_convection());
+  const MovingLoadSteadyState closed_form(BeamProperties{}, kSpeed);
+  const double h = 1e-4;  // m: the central difference's error ~ h² w'''/6, 1e-8 of the slope
+  const double slope_closed = (closed_form.compliance(h) - closed_form.compliance(-h)) / (2 * h);
+  const double slope_fe = r.full_contact_convection(0, 0);
+  // The damped beam's slope under the load is the bowl's asymmetry, 1 % of |w(0)| |κ|. The Hermite
+  // elements' (βh = 0.48) error in w(0) is 2.2e-4 (the test above); the slope's is measured 2.0e-4.
+  const double scale = std::abs(closed_form.compliance(0.0) * closed_form.wavenumbers()[0]);
+  std::printf("[measured] slope under the load: FE %.6e 1/N, closed form %.6e 1/N (|w(0)| |κ| %.3e)\n",
+              slope_fe, slope_closed, scale);
+  EXPECT_NEAR(slope_fe, slope_closed, 1e-3 * std::abs(slope_closed));
+  // Modes plus the residual's rows (eq. 5.10) reproduce the dense solve's θ at the contact node.
+  const Eigen::MatrixXd k_eq(equivalent_stiffness(d.fe, kSpeed));
+  const Eigen::VectorXd physical =
+      k_eq.fullPivLu().solve(unit_columns(d.fe.dof_count(), d.fe.contact_dofs).col(0));
+  const ReducedModel fifty = d.reduced.leading(50);
+  const Eigen::MatrixXd eta = modal_stiffness(fifty, kSpeed).lu().solve(fifty.contact_rows.transpose());
+  const double slope_dense = physical(d.fe.contact_dofs(0) + 1);
+  const double modal = (fifty.contact_convection * eta)(0, 0);
+  std::printf("[measured] slope: 50 modes %.6e, residual rows %.6e, dense %.6e 1/N\n", modal,
+              r.contact_convection(0, 0), slope_dense);
+  // The residual's rows are 1 % of the slope; the dense and the sparse LU agree to ~cond(K_eq) ε.
+  EXPECT_NEAR(modal + r.contact_convection(0, 0), slope_dense, 1e-9 * std::abs(slope_dense));
+  EXPECT_GT(std::abs(r.contact_convection(0, 0)), 1e-3 * std::abs(slope_dense));
+  const StaticCorrection thirty = static_correction(d.fe, d.reduced.leading(30), kSpeed);
+  const StaticCorrection truncated = truncated_correction(r, d.reduced.leading(30), kSpeed);
+  EXPECT_NEAR(truncated.contact_convection(0, 0), thirty.contact_convection(0, 0),
+              1e-10 * std::abs(slope_dense));
+  // Without the modes' rows (a modes artifact before version 5) the correction has none either.
+  ReducedModel without = fifty;
+  without.contact_convection.resize(0, 0);
+  EXPECT_FALSE(static_correction(d.fe, without, kSpeed).has_convection());
+}
+
 TEST(StaticCorrection, RejectsModesOfAnotherModel) {
   const Demonstrator& d = demonstrator();
   ReducedModel other = d.reduced.leading(10);

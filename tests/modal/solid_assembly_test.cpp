@@ -7,14 +7,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "common/artifact.hpp"
 #include "common/error.hpp"
@@ -460,4 +463,72 @@ TEST_F(AssembleRefusesBadGeometry, ZeroLengthLayer) {
     if (mesh_.nodes(i, 0) > from + 1e-12 && mesh_.nodes(i, 0) <= to + 1e-12) mesh_.nodes(i, 0) = from;
   mesh_.stations[2] = from;
   expect_refused("dataset 'stations/x': layer 1 from x = ");
+}
+
+// The convective rows D_c at the contact node (eqs. 3.18–3.19) on the shipped UIC60 section, open 0.8 m of
+// four layers: exact, to round-off, on every field whose x-derivative the hexahedra represent exactly —
+// the extrusion is affine along x, so x², x·y and x·z (y, z the curved sections' own isoparametric fields)
+// are element fields whatever the section's curvature.
+TEST(RailConvectionRows, AreExactOnFieldsTheElementsRepresent) {
+  const rm::RailMesh mesh = railmodal::testing::coarse_uic60_rail(0.8, 4, false);
+  const rmod::FeModel fe = rmod::assemble_rail(mesh, kSteel, rmod::WinklerBed{});
+  ASSERT_EQ(fe.contact_convection.rows(), 3);
+  ASSERT_EQ(fe.contact_convection.cols(), fe.dof_count());
+  const Eigen::Matrix<double, 3, 7> c = (Eigen::Matrix<double, 3, 7>() << 1, 2, 3, 4, -5, 6, -7,  //
+                                         -2, 0.5, -1.5, 3, 2, -1, 4,                              //
+                                         0.3, -4, 2.5, -6, 1, 2, 0.5)
+                                            .finished();
+  const Eigen::VectorXd q = nodal_field(mesh, [&](const Eigen::Vector3d& u) {
+    const double x = u.x(), y = u.y(), z = u.z();
+    return Eigen::Vector3d(c * (Eigen::Matrix<double, 7, 1>() << 1, x, x * x, x * y, x * z, y, z).finished());
+  });
+  const Eigen::Vector3d u = mesh.nodes.row(mesh.contact_node).transpose();
+  const Eigen::Vector3d expected = c.col(1) + 2 * u.x() * c.col(2) + u.y() * c.col(3) + u.z() * c.col(4);
+  const Eigen::Vector3d got = fe.contact_convection * q;
+  // Round-off of J⁻¹ on 5 cm elements, ~1e-15 of the field's gradient (|c| ~ 5 1/m).
+  EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-11)
+      << got.transpose() << " vs " << expected.transpose();
+}
+
+// D_c q against the L2 projection of the same derivative, (M⁻¹ G q) at the contact node: equal to round-off
+// when ∂w/∂x is itself an element field (w = x² + x y + x z: the projection reproduces 2x + y + z), and
+// both converging to k cos kx (1 + y/h) at second order in the layer length for a harmonic field on the
+// cyclic rail (an identity between a pointwise and a Galerkin derivative that share no code but the
+// shape functions).
+TEST(RailConvectionRows, AgreeWithTheGalerkinDerivativeOfG) {
+  const auto galerkin = [](const rmod::FeModel& fe, const Eigen::VectorXd& q) {
+    const Eigen::SimplicialLDLT<rmod::SparseMatrix> mass(fe.M);
+    return Eigen::Vector3d(mass.solve(fe.G * q)(fe.contact_dofs));
+  };
+  {
+    const rm::RailMesh mesh = railmodal::testing::coarse_uic60_rail(0.8, 4, false);
+    const rmod::FeModel fe = rmod::assemble_rail(mesh, kSteel, rmod::WinklerBed{});
+    const Eigen::VectorXd q = nodal_field(mesh, [](const Eigen::Vector3d& u) {
+      return Eigen::Vector3d::Constant(u.x() * u.x() + u.x() * u.y() + u.x() * u.z());
+    });
+    const Eigen::Vector3d pointwise = fe.contact_convection * q;
+    // A sparse solve of M (cond ~ 1e3) against the nodal rows: ~1e-13 of the gradient (O(1)).
+    EXPECT_LT((galerkin(fe, q) - pointwise).cwiseAbs().maxCoeff(), 1e-10);
+  }
+  const double length = 1.6, k = 2 * std::numbers::pi / length, h = 0.1;
+  std::vector<double> pointwise_error, galerkin_error;
+  for (int layers : {8, 16, 32}) {
+    const rm::RailMesh mesh = railmodal::testing::coarse_uic60_rail(length, layers, true);
+    const rmod::FeModel fe = rmod::assemble_rail(mesh, kSteel, rmod::WinklerBed{});
+    const Eigen::VectorXd q = nodal_field(mesh, [&](const Eigen::Vector3d& u) {
+      return Eigen::Vector3d(std::sin(k * u.x()) * (1 + u.y() / h) * Eigen::Vector3d::UnitZ());
+    });
+    const Eigen::Vector3d u = mesh.nodes.row(mesh.contact_node).transpose();
+    const double exact = k * std::cos(k * u.x()) * (1 + u.y() / h);
+    pointwise_error.push_back(std::abs((fe.contact_convection * q)(2) - exact) / k);
+    galerkin_error.push_back(std::abs(galerkin(fe, q)(2) - exact) / k);
+    std::printf("[measured] %d layers: D_c q error %.3e, (M^-1 G q)_c error %.3e (of k)\n", layers,
+                pointwise_error.back(), galerkin_error.back());
+  }
+  // Quadratic elements: the interpolant's nodal derivative and the L2 projection are O(h²) (measured
+  // factors ≥ 4 per halving; 3 leaves room for the pre-asymptotic 8 layers).
+  for (std::size_t i = 1; i < pointwise_error.size(); ++i) {
+    EXPECT_LT(pointwise_error[i], pointwise_error[i - 1] / 3);
+    EXPECT_LT(galerkin_error[i], galerkin_error[i - 1] / 3);
+  }
 }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <vector>
 
 #include "common/error.hpp"
 #include "common/log.hpp"
@@ -191,4 +192,44 @@ TEST(WheelsetAssembly, ASuspensionWithoutJournalFacesIsAnInputError) {
   EXPECT_THROW(rmod::assemble_wheelset(mesh, steel, rmod::PrimarySuspension{}, false), railmodal::InputError);
   const rmod::PrimarySuspension none{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   EXPECT_NO_THROW(rmod::assemble_wheelset(mesh, steel, none, false));
+}
+
+// The convective rows D_c at the two contact nodes (eqs. 3.18–3.19), d = (−z, 0, x)/r0 the spin field of G
+// (eq. 3.9): exact to round-off on linear fields a + B u (the isoparametric elements represent them on any
+// geometry: (d·∇)(B u) = B d, at the contact nodes B e_x — the spin L u gives −e_z); on the quadratic
+// x z e_x, (d·∇)(x z) = (x² − z²)/r0 = −r0 at (0, ±y_t, −r0), which the revolved elements (parabolas
+// through points of circles) approach as the stations are refined.
+TEST(WheelsetAssembly, ConvectiveRowsAreTheCircumferentialDerivative) {
+  std::vector<double> quadratic_error;
+  for (int layers : {12, 24}) {
+    const rm::StoredWheelsetMesh mesh = wheelset_mesh(layers);
+    const rmod::FeModel fe = rmod::assemble_wheelset(mesh, rmod::SolidMaterial{210e9, 0.3, mesh.density},
+                                                     rmod::PrimarySuspension{}, false);
+    ASSERT_EQ(fe.contact_convection.rows(), 6);
+    const double r0 = mesh.taping_line_radius;
+    const Eigen::Matrix3d b = (Eigen::Matrix3d() << 1, -2, 3, 0.5, 4, -1, -3, 2, 0.25).finished();
+    const Eigen::Vector3d a(0.1, -0.2, 0.3);
+    Eigen::VectorXd linear(fe.dof_count()), quadratic = Eigen::VectorXd::Zero(fe.dof_count());
+    for (Eigen::Index p = 0; p < fe.nodes.rows(); ++p) {
+      const Eigen::Vector3d u = fe.nodes.row(p).transpose();
+      linear.segment<3>(3 * p) = a + b * u;
+      quadratic(3 * p) = u.x() * u.z();
+    }
+    const Eigen::VectorXd got = fe.contact_convection * linear;
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector3d u = fe.nodes.row(fe.contact_dofs(3 * side) / 3).transpose();
+      const Eigen::Vector3d d(-u.z() / r0, 0.0, u.x() / r0);
+      // Round-off of J⁻¹ on 1 cm tread elements against |B| ~ 4.
+      EXPECT_LT((got.segment<3>(3 * side) - b * d).cwiseAbs().maxCoeff(), 1e-11) << layers << " layers";
+      EXPECT_LT((d - Eigen::Vector3d::UnitX()).norm(), 1e-12);  // the contact node is at (0, ±y_t, −r0)
+      const double spin = (fe.contact_convection.row(3 * side + 2) * rigid_fields(fe).col(4)).value();
+      EXPECT_NEAR(spin, -1.0, 1e-11);
+    }
+    quadratic_error.push_back(std::abs((fe.contact_convection * quadratic)(0) + r0) / r0);
+    std::printf("[measured] %d layers: (d·∇)(x z) at the contact node, relative error %.3e\n", layers,
+                quadratic_error.back());
+  }
+  // The revolved elements' interpolation error, second order in Δθ: a factor 4 per halving asymptotically,
+  // 3.6 measured from 30° to 15° stations (pre-asymptotic); at least 3 asked.
+  EXPECT_LT(quadratic_error[1], quadratic_error[0] / 3);
 }

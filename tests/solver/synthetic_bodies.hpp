@@ -90,4 +90,20 @@ inline ModalBodyData rail(double damping_ratio = 0.2) {
   return {modal_model(Eigen::Vector3d(600.0, 700.0, 1000.0), damping_ratio, rows), correction(3, 3, 8e-11)};
 }
 
+// The same bodies with convective rows (formulation eq. 6.160): D_c Φ of the modes and D_c X̂ of the
+// corrections, the wheelset's correction rows zero.
+inline ModalBodyData convective_wheelset() {
+  ModalBodyData body = wheelset();
+  body.model.contact_convection = 0.3 * body.model.contact_rows;
+  body.model.contact_convection(1, 4) = 0.05;  // 1/(m √kg): a lateral slope of the left wheel's mode
+  body.correction->contact_convection = Eigen::MatrixXd::Zero(6, 6);
+  return body;
+}
+inline ModalBodyData convective_rail() {
+  ModalBodyData body = rail();
+  body.model.contact_convection = Eigen::MatrixXd::Constant(3, 3, 0.02);
+  body.correction->contact_convection = (Eigen::Matrix3d() << 1, 2, 0, -1, 3, 1, 0, 2, -2).finished() * 1e-9;
+  return body;
+}
+
 }  // namespace railmodal::solver::synthetic

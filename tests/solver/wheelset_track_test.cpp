@@ -11,9 +11,11 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 #include <string>
 
+#include "contact/kalker_linear.hpp"
 #include "contact/wheel_rail_contact.hpp"
 #include "mesher/profile.hpp"
 #include "mesher/wheel_profile.hpp"
@@ -134,6 +136,77 @@ TEST(WheelsetTrack, SmallRoughnessGivesTheLinearisedFrequencyResponse) {
       EXPECT_LT(error, 2e-4) << "side " << s << ": " << measured << " against " << expected(s);
     }
   }
+}
+
+// (3) The convective part of the material velocity (eqs. 6.160–6.164). By hand: a rail field with the
+// slope ∂w_y/∂x = s under the left contact is, for the material that flows at −V e_x through the rail's
+// mesh, a lateral velocity ẇ_y − V s = −V s; the wheel at rest then slips at Δv = +V s e_y relative to it,
+// Δξ₂ = t₂·Δv / V = s cos δ, Δξ₁ = 0, and Kalker's linear theory gives the lateral force on the wheel
+// ΔF₂ = −G a b C22 s cos δ (6.40), no ΔF₁, no ΔF₃. The same slope under the wheel as well (both materials
+// turning alike) gives no creep. Then, with the static corrections' feedthrough D, the solve's forces are a
+// fixed point of the law at the kinematics written from the bodies' data: Δu = −(R_w + T R_r Tᵀ)(F − F̄),
+// Δv = V s e_y + V T (D_c X̂)_r Tᵀ (F − F̄).
+TEST(WheelsetTrack, ConvectiveVelocityGivesTheHandComputedCreepage) {
+  const ModalBodyData w = convective_wheelset(), r = convective_rail();
+  const contact::WheelsetQuasiStaticState& state = centred_state();
+  const WheelsetTrackModel model(w, r, state, kSpeed, true);
+  const WheelsetTrackSettings settings{
+      .speed = kSpeed, .friction_coefficient = 0.4, .creep = CreepModel::linear};
+  const auto smooth = [](double) { return 0.0; };
+  WheelRailContacts contacts(model, state, settings, smooth, smooth, 1e-5);
+  const CoupledBodies& bodies = model.bodies();
+  const auto rows = model.rows(Side::left);
+  ASSERT_GE(rows.wheel_convection, 0);
+  const double slope = 1e-4;  // rad, a small angle: the linear theory's range
+  const contact::QuasiStaticContact& q = state.left;
+  const Eigen::Vector3d mean = contacts.quasi_static_force(Side::left);
+  // (F₃, F₁, F₂) on the wheel less the quasi-static ones.
+  const auto wheel_force_change = [&](const Eigen::VectorXd& forces) -> Eigen::Vector3d {
+    return contact_frame_forces(q, mean + forces.segment<3>(rows.rail_load)) - contact_frame_forces(q, mean);
+  };
+  const Eigen::MatrixXd no_feedthrough = Eigen::MatrixXd::Zero(bodies.output_size(), bodies.load_size());
+  Eigen::VectorXd free = Eigen::VectorXd::Zero(bodies.output_size());
+  Eigen::VectorXd forces = Eigen::VectorXd::Zero(bodies.load_size());
+  free(rows.rail_convection + 1) = slope;
+  contacts.solve(0.0, free, no_feedthrough, forces);
+  const contact::CreepCoefficients c = contact::kalker_creep_coefficients(
+      q.patch.rolling_semi_axis / q.patch.transverse_semi_axis, q.poisson_ratio);
+  const double expected = -q.shear_modulus * q.patch.rolling_semi_axis * q.patch.transverse_semi_axis *
+                          c.c22 * slope * std::cos(q.contact_angle);
+  const Eigen::Vector3d change = wheel_force_change(forces);
+  std::printf("[measured] slope %.0e under the left rail: ΔF2 = %.6e N (hand %.6e), ΔF1 %.1e, ΔF3 %.1e N\n",
+              slope, change(2), expected, change(1), change(0));
+  // The linear theory is linear: the solve's tolerance 1e-10 of 2 N̄ is the only difference.
+  EXPECT_NEAR(change(2), expected, 1e-9 * std::abs(expected) + 2e-10 * q.normal_force);
+  EXPECT_LT(std::abs(change(1)) + std::abs(change(0)), 2e-10 * q.normal_force);
+  EXPECT_GT(std::abs(expected), 1e3);  // a force the test resolves: G a b C22 s ~ kN
+
+  free(rows.wheel_convection + 1) = slope;  // the wheel's material turns alike
+  forces.setZero();
+  contacts.solve(0.0, free, no_feedthrough, forces);
+  EXPECT_LT(forces.cwiseAbs().maxCoeff(), 2e-10 * q.normal_force);
+
+  free(rows.wheel_convection + 1) = 0.0;
+  const Eigen::MatrixXd feedthrough = bodies.static_feedthrough();
+  contacts.solve(0.0, free, feedthrough, forces);
+  const contact::WheelRailContactLaw law(q, 0.4, kSpeed, std::make_unique<contact::KalkerLinearTheory>());
+  const Eigen::Vector3d f_left = forces.segment<3>(rows.rail_load);
+  const Eigen::Matrix3d t = q.rail_axes;
+  const Eigen::Matrix3d wheel_flexibility = w.correction->contact.block<3, 3>(3, 3);
+  const Eigen::Vector3d du = -(wheel_flexibility + t * r.correction->contact * t.transpose()) * f_left;
+  const Eigen::Vector3d dv = kSpeed * (slope * Eigen::Vector3d::UnitY() +
+                                       t * r.correction->contact_convection * t.transpose() * f_left);
+  const Eigen::Vector3d law_force = law.evaluate(du, dv, 0.0).rail_force - mean;
+  std::printf(
+      "[measured] with the corrections' feedthrough: ΔF_rail (%.6e, %.6e, %.6e) N, the law's (%.6e, %.6e, "
+      "%.6e)\n",
+      f_left(0), f_left(1), f_left(2), law_force(0), law_force(1), law_force(2));
+  // Newton's tolerance, 1e-10 of 2 N̄.
+  EXPECT_LT((f_left - law_force).cwiseAbs().maxCoeff(), 1e-9 * q.normal_force);
+  // The residual's convective rows are in it: the same law without them is far from the solve's forces.
+  const Eigen::Vector3d without =
+      law.evaluate(du, kSpeed * slope * Eigen::Vector3d::UnitY(), 0.0).rail_force - mean;
+  EXPECT_GT((f_left - without).cwiseAbs().maxCoeff(), 1e-6 * q.normal_force);
 }
 
 }  // namespace

@@ -58,8 +58,9 @@ constexpr double kStep = 5e-6, kDuration = 2e-3;
 class WheelsetTrackTool : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    write_modes_artifact(wheelset().model, at("wheelset.modes.h5"));
-    write_modes_artifact(rail().model, at("rail.modes.h5"));
+    write_modes_artifact(convective_wheelset().model, at("wheelset.modes.h5"));
+    write_modes_artifact(convective_rail().model, at("rail.modes.h5"));
+    write_modes_artifact(wheelset().model, at("plain-wheelset.modes.h5"));  // no convective rows
     for (const auto& [name, seed] : {std::pair{"left", 1}, std::pair{"right", 2}}) {
       const auto run = railmodal::testing::run_command(
           railmodal::testing::tool("railmodal-roughness") + " -q -L 42 --dx 4e-4 --seed " +
@@ -72,12 +73,13 @@ class WheelsetTrackTool : public ::testing::Test {
 
   // A scenario with `extra` appended to [contact].
   static std::string scenario(const std::string& name, const std::string& creep,
-                              const std::string& extra = "") {
+                              const std::string& extra = "",
+                              const std::string& wheelset_modes = "wheelset.modes.h5") {
     std::ofstream out(at(name));
     out.precision(17);  // the speed exactly as the library run has it
     const std::string profiles = std::string(RAILMODAL_SOURCE_DIR) + "/mesher/profiles/";
-    out << "speed = " << kSpeed
-        << "\n[wheelset]\nmodes = \"wheelset.modes.h5\"\n[rail]\nmodes = \"rail.modes.h5\"\n"
+    out << "speed = " << kSpeed << "\n[wheelset]\nmodes = \"" << wheelset_modes
+        << "\"\n[rail]\nmodes = \"rail.modes.h5\"\n"
         << "[roughness]\nleft = \"left.roughness.h5\"\nright = \"right.roughness.h5\"\n"
         << "[contact]\nwheel_profile = \"" << profiles << "s1002.toml\"\nrail_profile = \"" << profiles
         << "uic60.toml\"\ncreep = \"" << creep << "\"\n"
@@ -94,12 +96,13 @@ class WheelsetTrackTool : public ::testing::Test {
 
 // The largest difference between the tool's left contact forces (contact frame, samples × 3) and those of the
 // library's run with `settings` on the same bodies, without correction (the scenario names no static files),
-// and the same roughness.
-double difference_from_library(const Eigen::MatrixXd& left, const WheelsetTrackSettings& settings) {
-  ModalBodyData w = wheelset(), r = rail();
+// and the same roughness, with or without the convective velocity (eq. 6.162).
+double difference_from_library(const Eigen::MatrixXd& left, const WheelsetTrackSettings& settings,
+                               bool convective) {
+  ModalBodyData w = convective_wheelset(), r = convective_rail();
   w.correction.reset();
   r.correction.reset();
-  const WheelsetTrackModel model(w, r, centred_state(), kSpeed);
+  const WheelsetTrackModel model(w, r, centred_state(), kSpeed, convective);
   const auto from_start = [](const std::string& file) {
     const UniformSeries series = read_sampled_roughness(file);
     return [series](double x) { return series.at(x) - series.at(0.0); };
@@ -128,22 +131,27 @@ TEST_F(WheelsetTrackTool, ContactForcesAreTheLibrarysOnTheSameBodiesAndRoughness
   const io::ArtifactReader reader(at("run.coupled.h5"), "railmodal.coupled_result", 1, 1);
   const Eigen::MatrixXd left = reader.read_matrix("left/contact_forces");
   // The same computation: round-off only.
-  EXPECT_LE(difference_from_library(left, {kSpeed, 0.4, CreepModel::fastsim}),
+  EXPECT_LE(difference_from_library(left, {kSpeed, 0.4, CreepModel::fastsim}, true),
             1e-9 * centred_state().left.normal_force);
+  // The convective velocity is on by default: without it the creep forces differ.
+  EXPECT_GT(difference_from_library(left, {kSpeed, 0.4, CreepModel::fastsim}, false), 1e-3);
   // The roughness excites the contact: the force moves (by ~kN at the ISO 3095 limit).
   EXPECT_GT(left.col(0).maxCoeff() - left.col(0).minCoeff(), 100.0);
 }
 
-// The linearised law (formulation 6.138) through the scenario's law and attack_angle keys.
+// The linearised law (formulation 6.138) through the scenario's law and attack_angle keys; the convective
+// velocity switched off (the law does not use Δv: a plain modes artifact is then accepted).
 TEST_F(WheelsetTrackTool, LinearisedLawIsTheLibrarys) {
-  const auto tool_run = run(scenario("linear.toml", "fastsim", "law = \"linearised\"\nattack_angle = 5e-3\n"),
-                            "", "linear.coupled.h5");
+  const auto tool_run =
+      run(scenario("linear.toml", "fastsim",
+                   "law = \"linearised\"\nattack_angle = 5e-3\nconvective_velocity = false\n"),
+          "", "linear.coupled.h5");
   ASSERT_EQ(tool_run.status, 0) << tool_run.errors;
   const io::ArtifactReader reader(at("linear.coupled.h5"), "railmodal.coupled_result", 1, 1);
   const Eigen::MatrixXd left = reader.read_matrix("left/contact_forces");
   const WheelsetTrackSettings linear{
       .speed = kSpeed, .friction_coefficient = 0.4, .law = ContactLaw::linearised, .attack_angle = 5e-3};
-  EXPECT_LE(difference_from_library(left, linear), 1e-9 * centred_state().left.normal_force);
+  EXPECT_LE(difference_from_library(left, linear, false), 1e-9 * centred_state().left.normal_force);
   // Its creep force is μ times the normal force's deviation, along t₂ (the attack angle's slip): F₂ moves.
   EXPECT_GT(left.col(2).maxCoeff() - left.col(2).minCoeff(),
             0.3 * (left.col(0).maxCoeff() - left.col(0).minCoeff()));
@@ -172,8 +180,17 @@ TEST_F(WheelsetTrackTool, BadScenariosAreRefusedWithoutAnArtifact) {
           "linear-exact.coupled.h5");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.errors.find("creep 'exact'"), std::string::npos) << r.errors;
+  r = run(scenario("plain.toml", "fastsim", "", "plain-wheelset.modes.h5"), "", "plain.coupled.h5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.errors.find("plain-wheelset.modes.h5: wheelset modes without convective rows"),
+            std::string::npos)
+      << r.errors;
+  EXPECT_NE(r.errors.find("re-run railmodal-assemble and railmodal-eigs"), std::string::npos) << r.errors;
+  r = run(scenario("switch.toml", "fastsim", "convective_velocity = 1\n"), "", "switch.coupled.h5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.errors.find("'contact.convective_velocity' must be true or false"), std::string::npos) << r.errors;
   for (const char* name : {"typo.coupled.h5", "exact.coupled.h5", "creep.coupled.h5", "law.coupled.h5",
-                           "yaw.coupled.h5", "linear-exact.coupled.h5"})
+                           "yaw.coupled.h5", "linear-exact.coupled.h5", "plain.coupled.h5", "switch.coupled.h5"})
     EXPECT_FALSE(fs::exists(at(name))) << name;
 }
 
