@@ -195,10 +195,8 @@ FaceCoordinates face_coordinates(const mesher::RailMesh& mesh, Eigen::Index face
 
 // D_c of eq. 3.18: for each loaded DOF 3p + i, (d·∇) of component i at node p. A C⁰ field's gradient is
 // one-sided at a node shared by several hexahedra; D_c takes the mean of their values (eq. 3.19): exact for
-// any field the elements all represent exactly (then the values agree), and for a field they do not (the
-// curved sections' quadratics), the elements' interpolation errors of opposite sign on the two sides of a
-// section cancel to first order where the neighbouring layers are alike (the rail's graded mesh is uniform
-// about x = 0, the wheelset's stations are).
+// any field the elements all represent exactly (then the values agree), otherwise the simple nodal average
+// of gradient recovery, independent of the element numbering (second order, docs/validation.md).
 template <class Coordinates>
 SparseMatrix contact_convection_rows(const Eigen::VectorXi& contact_dofs, Eigen::Index dof_count,
                                      const mesher::Hex20Connectivity& hexahedra, Coordinates coordinates,

@@ -38,11 +38,6 @@ void require_correction_of(const ModalBodyData& body, double speed, const char* 
         log::cat(what, ": the static correction is at V = ", r.speed, " m/s, the run at ", speed));
 }
 
-// The wheelset's modal system at V (eq. 6.130): a rigid mode's column of K̃(V) set to exactly zero — its ω
-// is round-off of the eigensolve (~1e-3 rad/s) and its projected V²A and V Kcw terms discretisation error
-// (−0.012 1/s² on the quick wheelset, a spurious real pair ±0.11 1/s; −1.4e-7 on the paper one), while a
-// rigid rotation of the axisymmetric wheelset in its bearings meets no stiffness at any speed — so that the
-// spin's zero eigenvalues are exact and its Jordan block the one the integrators step.
 // InputError unless the body has the convective rows of its modes and, if corrected, of its correction.
 void require_convection_of(const ModalBodyData& body, const char* what) {
   if (body.model.contact_convection.rows() != body.model.contact_rows.rows())
@@ -74,6 +69,11 @@ BodyOutputs body_outputs(const ModalBodyData& body, bool convective, const Eigen
   return out;
 }
 
+// The wheelset's modal system at V (eq. 6.130): a rigid mode's column of K̃(V) set to exactly zero — its ω
+// is round-off of the eigensolve (~1e-3 rad/s) and its projected V²A and V Kcw terms discretisation error
+// (−0.012 1/s² on the quick wheelset, a spurious real pair ±0.11 1/s; −1.4e-7 on the paper one), while a
+// rigid rotation of the axisymmetric wheelset in its bearings meets no stiffness at any speed — so that the
+// spin's zero eigenvalues are exact and its Jordan block the one the integrators step.
 std::unique_ptr<DenseSecondOrderSystem> wheelset_system(const ModalBodyData& body, double speed,
                                                         bool convective) {
   modal::ReducedModel model = body.model;

@@ -15,6 +15,8 @@
 #include <numbers>
 #include <string>
 
+#include "../allocation_counter.hpp"
+#include "common/error.hpp"
 #include "contact/kalker_linear.hpp"
 #include "contact/wheel_rail_contact.hpp"
 #include "mesher/profile.hpp"
@@ -188,7 +190,9 @@ TEST(WheelsetTrack, ConvectiveVelocityGivesTheHandComputedCreepage) {
 
   free(rows.wheel_convection + 1) = 0.0;
   const Eigen::MatrixXd feedthrough = bodies.static_feedthrough();
+  const long allocations_before = allocations::count.load();
   contacts.solve(0.0, free, feedthrough, forces);
+  EXPECT_EQ(allocations::count.load(), allocations_before);  // the kinematics are fixed-size (6 × 6)
   const contact::WheelRailContactLaw law(q, 0.4, kSpeed, std::make_unique<contact::KalkerLinearTheory>());
   const Eigen::Vector3d f_left = forces.segment<3>(rows.rail_load);
   const Eigen::Matrix3d t = q.rail_axes;
@@ -207,6 +211,11 @@ TEST(WheelsetTrack, ConvectiveVelocityGivesTheHandComputedCreepage) {
   const Eigen::Vector3d without =
       law.evaluate(du, kSpeed * slope * Eigen::Vector3d::UnitY(), 0.0).rail_force - mean;
   EXPECT_GT((f_left - without).cwiseAbs().maxCoeff(), 1e-6 * q.normal_force);
+  // Bodies without the rows cannot give the convective velocity.
+  EXPECT_THROW(WheelsetTrackModel(wheelset(), r, state, kSpeed, true), InputError);
+  ModalBodyData uncorrected_rows = r;
+  uncorrected_rows.correction->contact_convection.resize(0, 0);
+  EXPECT_THROW(WheelsetTrackModel(w, uncorrected_rows, state, kSpeed, true), InputError);
 }
 
 }  // namespace

@@ -188,9 +188,11 @@ TEST_F(WheelsetTrackTool, BadScenariosAreRefusedWithoutAnArtifact) {
   EXPECT_NE(r.errors.find("re-run railmodal-assemble and railmodal-eigs"), std::string::npos) << r.errors;
   r = run(scenario("switch.toml", "fastsim", "convective_velocity = 1\n"), "", "switch.coupled.h5");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.errors.find("'contact.convective_velocity' must be true or false"), std::string::npos) << r.errors;
-  for (const char* name : {"typo.coupled.h5", "exact.coupled.h5", "creep.coupled.h5", "law.coupled.h5",
-                           "yaw.coupled.h5", "linear-exact.coupled.h5", "plain.coupled.h5", "switch.coupled.h5"})
+  EXPECT_NE(r.errors.find("'contact.convective_velocity' must be true or false"), std::string::npos)
+      << r.errors;
+  for (const char* name :
+       {"typo.coupled.h5", "exact.coupled.h5", "creep.coupled.h5", "law.coupled.h5", "yaw.coupled.h5",
+        "linear-exact.coupled.h5", "plain.coupled.h5", "switch.coupled.h5"})
     EXPECT_FALSE(fs::exists(at(name))) << name;
 }
 
