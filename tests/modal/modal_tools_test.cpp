@@ -106,6 +106,8 @@ TEST_F(ModalTools, MeshAndFeArtifactsHoldTheInMemoryModel) {
   }
   EXPECT_EQ(fe.contact_dofs, in_memory.contact_dofs);
   EXPECT_EQ(fe.output_dofs, in_memory.output_dofs);
+  EXPECT_EQ((fe.contact_convection - in_memory.contact_convection).norm(), 0.0);  // D_c (eq. 3.21)
+  ASSERT_EQ(fe.contact_convection.nonZeros(), 1);
   const BeamProperties p = read_beam_properties(path("beam.fe.h5"));
   EXPECT_EQ(p.bending_stiffness(), BeamProperties{}.bending_stiffness());
   EXPECT_EQ(p.bed_damping, BeamProperties{}.bed_damping);
@@ -119,6 +121,10 @@ TEST_F(ModalTools, ModesArtifactTruncatesToTheLeadingModes) {
   EXPECT_EQ(modal_stiffness(fifty, kSpeed), modal_stiffness(all.leading(50), kSpeed));
   EXPECT_EQ(modal_damping(fifty, kSpeed), modal_damping(all.leading(50), kSpeed));
   EXPECT_EQ(fifty.output_rows.rows(), 2);
+  // D_c Φ (eq. 3.22) truncated with the modes: the stored shapes' θ at the contact node.
+  EXPECT_EQ(fifty.contact_convection, all.contact_convection.leftCols(50));
+  const Eigen::MatrixXd shapes = open_modes_artifact(path("beam.modes.h5")).read_columns("shapes", 0, 50);
+  EXPECT_EQ(fifty.contact_convection, shapes.row(fifty.contact_dofs(0) + 1));
 
   // Against an in-memory solve: ω directly; the sign-free static flexibility
   // Φ_c K̃⁻¹ Φ_cᵀ of the 50 modes (each mode's sign is arbitrary).
@@ -175,6 +181,9 @@ TEST_F(ModalTools, StaticArtifactSatisfiesTheCorrectionIdentity) {
   EXPECT_NEAR(stored.contact(0, 0), in_memory.contact(0, 0), 1e-12 * std::abs(in_memory.full_contact(0, 0)));
   EXPECT_EQ(stored.output.rows(), 2);
   EXPECT_EQ(stored.full_contact, in_memory.full_contact);
+  ASSERT_TRUE(stored.has_convection());  // D_c X̂ (eq. 5.10), as made in memory
+  EXPECT_NEAR(stored.contact_convection(0, 0), in_memory.contact_convection(0, 0),
+              1e-12 * std::abs(in_memory.full_contact_convection(0, 0)));
 }
 
 TEST_F(ModalTools, AnalyticArtifactHoldsTheClosedForm) {
