@@ -86,17 +86,6 @@ inline std::optional<std::string> optional_string(const toml::table& table, cons
   return *node.value<std::string>();
 }
 
-// The boolean at `key`, or nullopt when absent.
-inline std::optional<bool> optional_bool(const toml::table& table, const std::string& section,
-                                         const std::string& key, const std::string& file) {
-  const auto node = table[key];
-  if (!node) return std::nullopt;
-  if (!node.is_boolean())
-    throw InputError(file + ": field '" + field_name(section, key) + "' must be true or false, found " +
-                     describe_toml(node));
-  return *node.value<bool>();
-}
-
 // A required file path, relative to the input file's directory unless absolute.
 inline std::filesystem::path required_path(const toml::table& table, const std::string& section,
                                            const std::string& key, const std::filesystem::path& file) {

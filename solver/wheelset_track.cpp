@@ -38,21 +38,26 @@ void require_correction_of(const ModalBodyData& body, double speed, const char* 
         log::cat(what, ": the static correction is at V = ", r.speed, " m/s, the run at ", speed));
 }
 
-// InputError unless the body has the convective rows of its modes and, if corrected, of its correction.
-void require_convection_of(const ModalBodyData& body, const char* what) {
+// InputError unless the body has the convective rows of its modes and, for the residual's part too, of its
+// correction.
+void require_convection_of(const ModalBodyData& body, ConvectiveVelocity convective, const char* what) {
   if (body.model.contact_convection.rows() != body.model.contact_rows.rows())
     throw InputError(log::cat(what, ": the modes have no convective rows D_c Φ (eq. 3.22)"));
-  if (body.correction && !body.correction->has_convection())
+  if (convective == ConvectiveVelocity::modal_and_residual && body.correction &&
+      !body.correction->has_convection())
     throw InputError(log::cat(what, ": the static correction has no convective rows D_c X̂ (eq. 5.10)"));
 }
 
 // A body's outputs (eq. 6.160): the contact points' displacements Φ_c η + R f and, with the convective
-// velocity, their convective derivatives D_c Φ η + D_c X̂ f below them, in the model frame: a rail's turned
-// by its axes T_s (eq. 6.131), the wheelset's as they are (its FE frame is the model's).
+// velocity, their convective derivatives D_c Φ η (+ D_c X̂ f with the residual's part) below them, in the
+// model frame: a rail's turned by its axes T_s (eq. 6.131), the wheelset's as they are (its FE frame is the
+// model's).
 struct BodyOutputs {
   MatrixXd rows, correction;  // Y (ny x m), R (ny x nl)
 };
-BodyOutputs body_outputs(const ModalBodyData& body, bool convective, const Eigen::Matrix3d* rail_axes) {
+BodyOutputs body_outputs(const ModalBodyData& body, ConvectiveVelocity convective_velocity,
+                         const Eigen::Matrix3d* rail_axes) {
+  const bool convective = convective_velocity != ConvectiveVelocity::none;
   const auto turned = [&](const MatrixXd& rows) -> MatrixXd { return rail_axes ? *rail_axes * rows : rows; };
   const auto turned_flexibility = [&](const MatrixXd& f) -> MatrixXd {
     return rail_axes ? in_rail_frame(f, *rail_axes) : f;
@@ -65,7 +70,11 @@ BodyOutputs body_outputs(const ModalBodyData& body, bool convective, const Eigen
   if (!body.correction) return out;
   out.correction.resize(out.rows.rows(), n);
   out.correction.topRows(n) = turned_flexibility(body.correction->contact);
-  if (convective) out.correction.bottomRows(n) = turned_flexibility(body.correction->contact_convection);
+  if (convective_velocity == ConvectiveVelocity::modal_and_residual) {
+    out.correction.bottomRows(n) = turned_flexibility(body.correction->contact_convection);
+  } else if (convective) {
+    out.correction.bottomRows(n).setZero();  // the modes' part alone
+  }
   return out;
 }
 
@@ -75,7 +84,7 @@ BodyOutputs body_outputs(const ModalBodyData& body, bool convective, const Eigen
 // rigid rotation of the axisymmetric wheelset in its bearings meets no stiffness at any speed — so that the
 // spin's zero eigenvalues are exact and its Jordan block the one the integrators step.
 std::unique_ptr<DenseSecondOrderSystem> wheelset_system(const ModalBodyData& body, double speed,
-                                                        bool convective) {
+                                                        ConvectiveVelocity convective) {
   modal::ReducedModel model = body.model;
   for (const Index r : model.rigid_modes()) model.omega(r) = 0.0;
   MatrixXd stiffness = modal::modal_stiffness(model, speed);
@@ -95,7 +104,7 @@ MatrixXd in_rail_frame(const MatrixXd& flexibility, const Eigen::Matrix3d& axes)
 
 WheelsetTrackModel::WheelsetTrackModel(const ModalBodyData& wheelset, const ModalBodyData& rail,
                                        const contact::WheelsetQuasiStaticState& state, double speed,
-                                       bool convective_velocity)
+                                       ConvectiveVelocity convective_velocity)
     : convective_(convective_velocity) {
   if (wheelset.model.contact_rows.rows() != 6)
     throw InputError(log::cat("wheelset modes: ", wheelset.model.contact_rows.rows(),
@@ -105,9 +114,9 @@ WheelsetTrackModel::WheelsetTrackModel(const ModalBodyData& wheelset, const Moda
                               " contact DOFs, expected 3 (x, y, z of the contact node)"));
   require_correction_of(wheelset, speed, "wheelset");
   require_correction_of(rail, speed, "rail");
-  if (convective_velocity) {
-    require_convection_of(wheelset, "wheelset");
-    require_convection_of(rail, "rail");
+  if (convective_velocity != ConvectiveVelocity::none) {
+    require_convection_of(wheelset, convective_velocity, "wheelset");
+    require_convection_of(rail, convective_velocity, "rail");
   }
   wheelset_ = wheelset_system(wheelset, speed, convective_velocity);
   BodyOutputs left = body_outputs(rail, convective_velocity, &state.left.rail_axes);
@@ -132,7 +141,7 @@ WheelsetTrackModel::SideRows WheelsetTrackModel::rows(Side side) const {
              b.velocity_offset(rail),
              b.load_offset(wheelset) + wheel_offset(side),
              b.load_offset(rail)};
-  if (convective_) {  // below the displacements (eq. 6.160)
+  if (convective_velocity()) {  // below the displacements (eq. 6.160)
     r.wheel_convection = r.wheel_displacement + 6;
     r.rail_convection = r.rail_displacement + 3;
   }

@@ -63,6 +63,15 @@ struct ModalBodyData {
 // axes (eq. 6.131).
 MatrixXd in_rail_frame(const MatrixXd& flexibility, const Eigen::Matrix3d& axes);
 
+// Which convective part of the material velocities at the contacts enters the creepages (eqs. 6.160–6.162):
+// none (the contact nodes' relative velocity alone); the modes' (d·∇)Φ η, the smooth vibration fields (the
+// default of a scenario); or the modes' and the static correction's D_c X̂ f as well. The latter is the
+// strain of a point load at the loaded node: it depends on the mesh there (it grows as the mesh is refined
+// around the node: a point load's strain field is singular) and is the local deformation that Kalker's
+// theory already holds, so it is offered for comparison only (quick case: it doubles the rms of F₁,
+// docs/validation.md).
+enum class ConvectiveVelocity { none, modal, modal_and_residual };
+
 // The three bodies: wheelset (index 0), left rail (1, y > 0), right rail (2), the rails sharing one linear
 // part. Loads, in the model frame: the wheelset's six contact forces (right wheel x, y, z, then the left's),
 // each rail's three; outputs: the same points' displacements (static correction included) and velocities.
@@ -77,10 +86,10 @@ class WheelsetTrackModel {
   // convective rows (modal::ReducedModel::contact_convection, modal::StaticCorrection::contact_convection).
   WheelsetTrackModel(const ModalBodyData& wheelset, const ModalBodyData& rail,
                      const contact::WheelsetQuasiStaticState& state, double speed,
-                     bool convective_velocity = false);
+                     ConvectiveVelocity convective_velocity = ConvectiveVelocity::none);
 
   const CoupledBodies& bodies() const { return *bodies_; }
-  bool convective_velocity() const { return convective_; }
+  bool convective_velocity() const { return convective_ != ConvectiveVelocity::none; }
   // The rows of body b's outputs (in the stacked layout of CoupledBodies) and loads for a side: the
   // contact point's displacement, velocity and force components x, y, z.
   struct SideRows {
@@ -93,7 +102,7 @@ class WheelsetTrackModel {
   SideRows rows(contact::Side side) const;
 
  private:
-  bool convective_;
+  ConvectiveVelocity convective_;
   std::unique_ptr<DenseSecondOrderSystem> wheelset_, left_rail_;
   std::unique_ptr<BodySystem> right_rail_;
   std::unique_ptr<CoupledBodies> bodies_;

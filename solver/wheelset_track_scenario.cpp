@@ -64,6 +64,21 @@ Choice choice(const toml::table& table, const std::string& key, const std::strin
                    "\"");
 }
 
+// The scenario's names of the convective velocity's choices (eq. 6.162).
+const std::vector<std::pair<std::string, ConvectiveVelocity>>& convective_velocities() {
+  static const std::vector<std::pair<std::string, ConvectiveVelocity>> names{
+      {"modal", ConvectiveVelocity::modal},
+      {"none", ConvectiveVelocity::none},
+      {"modal and residual", ConvectiveVelocity::modal_and_residual}};
+  return names;
+}
+
+std::string name_of(ConvectiveVelocity convective) {
+  for (const auto& [name, meaning] : convective_velocities())
+    if (meaning == convective) return name;
+  return "";
+}
+
 }  // namespace
 
 WheelsetTrackScenario read_wheelset_track_scenario(const std::filesystem::path& path) {
@@ -104,7 +119,8 @@ WheelsetTrackScenario read_wheelset_track_scenario(const std::filesystem::path& 
   s.lateral_displacement = optional_number(contact, "contact", "lateral_displacement", file).value_or(0.0);
   s.rail_load = contact["rail_load"] ? positive_number(contact, "contact", "rail_load", file)
                                      : 2.0 * RigidWheel{}.preload;  // DATA.md §1: 120 kN
-  s.convective_velocity = optional_bool(contact, "contact", "convective_velocity", file).value_or(true);
+  s.convective_velocity = choice<ConvectiveVelocity>(contact, "convective_velocity", file,
+                                                     convective_velocities(), ConvectiveVelocity::modal);
   const toml::table& time = section_table(root, "time", file);
   s.grid.t_end = positive_number(time, "time", "end", file);
   s.grid.step = positive_number(time, "time", "step", file);
@@ -136,7 +152,7 @@ nlohmann::json to_json(const WheelsetTrackScenario& s) {
         {"hertz_radii", s.hertz_radii == contact::HertzRadiiSource::geometry ? "geometry" : "nominal"},
         {"lateral_displacement", s.lateral_displacement},
         {"rail_load", s.rail_load},
-        {"convective_velocity", s.convective_velocity}}},
+        {"convective_velocity", name_of(s.convective_velocity)}}},
       {"time", {{"end", s.grid.t_end}, {"step", s.grid.step}, {"output_interval", s.grid.output_interval}}}};
 }
 
@@ -154,14 +170,16 @@ ModalBodyData read_modal_body(const BodyFiles& files, double speed, const std::s
   return body;
 }
 
-void require_convective_rows(const BodyFiles& files, const ModalBodyData& body, const std::string& what) {
-  const std::string off = " (or set contact.convective_velocity = false)";
+void require_convective_rows(const BodyFiles& files, const ModalBodyData& body, ConvectiveVelocity convective,
+                             const std::string& what) {
+  const std::string off = " (or set contact.convective_velocity = \"none\")";
   if (body.model.contact_convection.size() == 0)
     throw InputError(files.modes.string() + ": " + what +
                      " modes without convective rows (reduced/contact_convection, modes schema 5): re-run "
                      "railmodal-assemble and railmodal-eigs for them, then railmodal-static" +
                      off);
-  if (body.correction && !body.correction->has_convection())
+  if (convective == ConvectiveVelocity::modal_and_residual && body.correction &&
+      !body.correction->has_convection())
     throw InputError(files.correction.string() + ": " + what +
                      " static correction without convective rows (residual_flexibility/contact_convection, "
                      "static schema 5): re-run railmodal-static on modes of schema 5" +

@@ -29,9 +29,9 @@ struct WheelsetTrackScenario {
   contact::HertzRadiiSource hertz_radii = contact::HertzRadiiSource::geometry;
   double lateral_displacement = 0.0;  // y of the wheelset (m)
   double rail_load = 0.0;             // W on the rails (N); the file's default: twice RigidWheel's preload
-  // The convective part of the material velocities in the creepages (eq. 6.162); false: the contact nodes'
-  // relative velocity alone, as before (for comparison).
-  bool convective_velocity = true;
+  // The convective part of the material velocities in the creepages (eq. 6.162; WheelsetTrackModel):
+  // "modal" by default, "none" or "modal and residual" for comparison.
+  ConvectiveVelocity convective_velocity = ConvectiveVelocity::modal;
   TimeGrid grid;
 };
 
@@ -47,8 +47,10 @@ nlohmann::json to_json(const WheelsetTrackScenario& scenario);
 ModalBodyData read_modal_body(const BodyFiles& files, double speed, const std::string& what,
                               std::vector<std::filesystem::path>& inputs);
 // InputError naming the body's files and the stage to re-run when `body` lacks the convective rows the
-// coupled run's material velocities need (modes before schema 5, static correction before schema 5).
-void require_convective_rows(const BodyFiles& files, const ModalBodyData& body, const std::string& what);
+// coupled run's material velocities need (modes before schema 5; for the residual's part, a static
+// correction before schema 5).
+void require_convective_rows(const BodyFiles& files, const ModalBodyData& body, ConvectiveVelocity convective,
+                             const std::string& what);
 // The roughness under a rail's contact from a railmodal.roughness artifact, from its value at the start
 // (eq. 6.133).
 RailRoughness read_rail_roughness(const std::filesystem::path& file);

@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
     const solver::TimeGrid& grid = scenario.grid;
     const bool adaptive = scheme == "dormand-prince";
     // displacements and velocities (and the convective derivatives' pairs, eq. 6.160), forces
-    const double outputs_per_sample = (scenario.convective_velocity ? 48 : 24) + 12;
+    const double outputs_per_sample =
+        (scenario.convective_velocity != solver::ConvectiveVelocity::none ? 48 : 24) + 12;
     solver::require_feasible(solver::run_size(grid.t_end, adaptive ? grid.output_interval : grid.step,
                                               grid.output_interval, 8.0 * (1.0 + 3.0 * outputs_per_sample)),
                              scenario_file + ": time.end / time.step", "raise time.step or shorten time.end");
@@ -71,9 +72,9 @@ int main(int argc, char** argv) {
     const contact::WheelsetQuasiStaticState state = solver::scenario_quasi_static_state(scenario);
     inputs.insert(inputs.end(), {scenario.wheel_profile, scenario.rail_profile, scenario.left_roughness,
                                  scenario.right_roughness});
-    if (scenario.convective_velocity) {
-      solver::require_convective_rows(scenario.wheelset, wheelset, "wheelset");
-      solver::require_convective_rows(scenario.rail, rail, "rail");
+    if (scenario.convective_velocity != solver::ConvectiveVelocity::none) {
+      solver::require_convective_rows(scenario.wheelset, wheelset, scenario.convective_velocity, "wheelset");
+      solver::require_convective_rows(scenario.rail, rail, scenario.convective_velocity, "rail");
     }
     const solver::WheelsetTrackModel model(wheelset, rail, state, scenario.speed,
                                            scenario.convective_velocity);

@@ -151,7 +151,7 @@ TEST(WheelsetTrack, SmallRoughnessGivesTheLinearisedFrequencyResponse) {
 TEST(WheelsetTrack, ConvectiveVelocityGivesTheHandComputedCreepage) {
   const ModalBodyData w = convective_wheelset(), r = convective_rail();
   const contact::WheelsetQuasiStaticState& state = centred_state();
-  const WheelsetTrackModel model(w, r, state, kSpeed, true);
+  const WheelsetTrackModel model(w, r, state, kSpeed, ConvectiveVelocity::modal_and_residual);
   const WheelsetTrackSettings settings{
       .speed = kSpeed, .friction_coefficient = 0.4, .creep = CreepModel::linear};
   const auto smooth = [](double) { return 0.0; };
@@ -212,10 +212,22 @@ TEST(WheelsetTrack, ConvectiveVelocityGivesTheHandComputedCreepage) {
       law.evaluate(du, kSpeed * slope * Eigen::Vector3d::UnitY(), 0.0).rail_force - mean;
   EXPECT_GT((f_left - without).cwiseAbs().maxCoeff(), 1e-6 * q.normal_force);
   // Bodies without the rows cannot give the convective velocity.
-  EXPECT_THROW(WheelsetTrackModel(wheelset(), r, state, kSpeed, true), InputError);
+  EXPECT_THROW(WheelsetTrackModel(wheelset(), r, state, kSpeed, ConvectiveVelocity::modal), InputError);
   ModalBodyData uncorrected_rows = r;
   uncorrected_rows.correction->contact_convection.resize(0, 0);
-  EXPECT_THROW(WheelsetTrackModel(w, uncorrected_rows, state, kSpeed, true), InputError);
+  EXPECT_THROW(WheelsetTrackModel(w, uncorrected_rows, state, kSpeed, ConvectiveVelocity::modal_and_residual),
+               InputError);
+  // The modes' part alone needs no residual rows, and leaves the correction's out of the kinematics: the
+  // same solve is then a fixed point of the law without them.
+  const WheelsetTrackModel modal_only(w, uncorrected_rows, state, kSpeed, ConvectiveVelocity::modal);
+  WheelRailContacts modal_contacts(modal_only, state, settings, smooth, smooth, 1e-5);
+  Eigen::VectorXd modal_forces = Eigen::VectorXd::Zero(bodies.load_size());
+  modal_contacts.solve(0.0, free, modal_only.bodies().static_feedthrough(), modal_forces);
+  const Eigen::Vector3d f_modal = modal_forces.segment<3>(rows.rail_load);
+  const Eigen::Vector3d du_modal = -(wheel_flexibility + t * r.correction->contact * t.transpose()) * f_modal;
+  const Eigen::Vector3d law_modal =
+      law.evaluate(du_modal, kSpeed * slope * Eigen::Vector3d::UnitY(), 0.0).rail_force - mean;
+  EXPECT_LT((f_modal - law_modal).cwiseAbs().maxCoeff(), 1e-9 * q.normal_force);  // Newton's, as above
 }
 
 }  // namespace

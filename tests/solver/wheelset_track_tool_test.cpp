@@ -98,7 +98,7 @@ class WheelsetTrackTool : public ::testing::Test {
 // library's run with `settings` on the same bodies, without correction (the scenario names no static files),
 // and the same roughness, with or without the convective velocity (eq. 6.162).
 double difference_from_library(const Eigen::MatrixXd& left, const WheelsetTrackSettings& settings,
-                               bool convective) {
+                               ConvectiveVelocity convective) {
   ModalBodyData w = convective_wheelset(), r = convective_rail();
   w.correction.reset();
   r.correction.reset();
@@ -131,10 +131,11 @@ TEST_F(WheelsetTrackTool, ContactForcesAreTheLibrarysOnTheSameBodiesAndRoughness
   const io::ArtifactReader reader(at("run.coupled.h5"), "railmodal.coupled_result", 1, 1);
   const Eigen::MatrixXd left = reader.read_matrix("left/contact_forces");
   // The same computation: round-off only.
-  EXPECT_LE(difference_from_library(left, {kSpeed, 0.4, CreepModel::fastsim}, true),
+  EXPECT_LE(difference_from_library(left, {kSpeed, 0.4, CreepModel::fastsim}, ConvectiveVelocity::modal),
             1e-9 * centred_state().left.normal_force);
-  // The convective velocity is on by default: without it the creep forces differ.
-  EXPECT_GT(difference_from_library(left, {kSpeed, 0.4, CreepModel::fastsim}, false), 1e-3);
+  // The modes' convective velocity is on by default: without it the creep forces differ.
+  EXPECT_GT(difference_from_library(left, {kSpeed, 0.4, CreepModel::fastsim}, ConvectiveVelocity::none),
+            1e-3);
   // The roughness excites the contact: the force moves (by ~kN at the ISO 3095 limit).
   EXPECT_GT(left.col(0).maxCoeff() - left.col(0).minCoeff(), 100.0);
 }
@@ -144,14 +145,15 @@ TEST_F(WheelsetTrackTool, ContactForcesAreTheLibrarysOnTheSameBodiesAndRoughness
 TEST_F(WheelsetTrackTool, LinearisedLawIsTheLibrarys) {
   const auto tool_run =
       run(scenario("linear.toml", "fastsim",
-                   "law = \"linearised\"\nattack_angle = 5e-3\nconvective_velocity = false\n"),
+                   "law = \"linearised\"\nattack_angle = 5e-3\nconvective_velocity = \"none\"\n"),
           "", "linear.coupled.h5");
   ASSERT_EQ(tool_run.status, 0) << tool_run.errors;
   const io::ArtifactReader reader(at("linear.coupled.h5"), "railmodal.coupled_result", 1, 1);
   const Eigen::MatrixXd left = reader.read_matrix("left/contact_forces");
   const WheelsetTrackSettings linear{
       .speed = kSpeed, .friction_coefficient = 0.4, .law = ContactLaw::linearised, .attack_angle = 5e-3};
-  EXPECT_LE(difference_from_library(left, linear, false), 1e-9 * centred_state().left.normal_force);
+  EXPECT_LE(difference_from_library(left, linear, ConvectiveVelocity::none),
+            1e-9 * centred_state().left.normal_force);
   // Its creep force is μ times the normal force's deviation, along t₂ (the attack angle's slip): F₂ moves.
   EXPECT_GT(left.col(2).maxCoeff() - left.col(2).minCoeff(),
             0.3 * (left.col(0).maxCoeff() - left.col(0).minCoeff()));
@@ -186,9 +188,11 @@ TEST_F(WheelsetTrackTool, BadScenariosAreRefusedWithoutAnArtifact) {
             std::string::npos)
       << r.errors;
   EXPECT_NE(r.errors.find("re-run railmodal-assemble and railmodal-eigs"), std::string::npos) << r.errors;
-  r = run(scenario("switch.toml", "fastsim", "convective_velocity = 1\n"), "", "switch.coupled.h5");
+  r = run(scenario("switch.toml", "fastsim", "convective_velocity = \"yes\"\n"), "", "switch.coupled.h5");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.errors.find("'contact.convective_velocity' must be true or false"), std::string::npos)
+  EXPECT_NE(r.errors.find(
+                "'contact.convective_velocity' must be one of \"modal\", \"none\", \"modal and residual\""),
+            std::string::npos)
       << r.errors;
   for (const char* name :
        {"typo.coupled.h5", "exact.coupled.h5", "creep.coupled.h5", "law.coupled.h5", "yaw.coupled.h5",
