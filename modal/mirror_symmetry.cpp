@@ -199,7 +199,7 @@ DofQuadrature class_quadrature(const MirrorMap& mirror) {
 Eigen::MatrixXd project_by_class(const Eigen::SparseMatrix<double>& x, const Eigen::MatrixXd& phi,
                                  const Eigen::VectorXi& parity, const MirrorMap& mirror,
                                  const std::string& what) {
-  if (const double asymmetry = mirror_asymmetry(x, mirror); !(asymmetry <= kMirrorInvariance)) {
+  if (const double asymmetry = mirror_asymmetry(x, mirror); !(asymmetry <= kProjectedMirrorInvariance)) {
     throw NumericalError(log::cat("projection: ", what,
                                   " does not commute with the reflection (max |RXR - X| / ",
                                   "max |X| = ", asymmetry, "), so it would couple the even and odd modes"));

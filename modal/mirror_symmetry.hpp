@@ -36,6 +36,11 @@ double mirror_asymmetry(const Eigen::SparseMatrix<double>& a, const MirrorMap& m
 // Assembly sums the same element entries in another order for a node and its image: round-off only
 // (7.5e-15 measured on the paper rail's K).
 inline constexpr double kMirrorInvariance = 1e-12;
+// The operators projected by class (G, A, Cw, Kcw, Kw): dropping their blocks between the classes changes the
+// reduced matrices by about their defect, so 1e-9 of the largest entry is far below any discretisation error;
+// the quick wheelset's spin operator A commutes only to 1.8e-10 (its revolved nodes mirror each other to the
+// mesher's tolerance, and A carries the coordinates in its spin field d).
+inline constexpr double kProjectedMirrorInvariance = 1e-9;
 
 enum class Parity { even, odd };
 const char* name(Parity parity);
@@ -54,7 +59,7 @@ DofQuadrature class_quadrature(const MirrorMap& mirror);
 // ΦᵀXΦ for the modes of a mirror split (`parity` +1 or −1 per mode, mode_parities) and an X that commutes
 // with the reflection (eq. 2.7e): each class's block over class_quadrature's DOFs, the blocks between the
 // classes exactly zero (X φ keeps φ's parity). NumericalError naming `what` when X does not commute with R
-// to round-off (mirror_asymmetry above kMirrorInvariance).
+// (mirror_asymmetry above kProjectedMirrorInvariance).
 Eigen::MatrixXd project_by_class(const Eigen::SparseMatrix<double>& x, const Eigen::MatrixXd& phi,
                                  const Eigen::VectorXi& parity, const MirrorMap& mirror,
                                  const std::string& what);
