@@ -38,8 +38,8 @@ double mirror_asymmetry(const Eigen::SparseMatrix<double>& a, const MirrorMap& m
 inline constexpr double kMirrorInvariance = 1e-12;
 // The operators projected by class (G, A, Cw, Kcw, Kw): dropping their blocks between the classes changes the
 // reduced matrices by about their defect, so 1e-9 of the largest entry is far below any discretisation error;
-// the quick wheelset's spin operator A commutes only to 1.8e-10 (its revolved nodes mirror each other to the
-// mesher's tolerance, and A carries the coordinates in its spin field d).
+// the prestressed wheelset's A − K_σ commutes only to 1.8e-10, the residual of its prestress solve (quick
+// pipeline's wheelset; tests/modal/wheelset_assembly_test.cpp).
 inline constexpr double kProjectedMirrorInvariance = 1e-9;
 
 enum class Parity { even, odd };

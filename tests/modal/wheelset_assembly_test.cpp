@@ -18,6 +18,7 @@
 #include "mesher/wheelset_mesh_io.hpp"
 #include "modal/eigensolver.hpp"
 #include "modal/fe_model.hpp"
+#include "modal/mirror_symmetry.hpp"
 #include "modal/solid_assembly.hpp"
 
 namespace fs = std::filesystem;
@@ -232,4 +233,37 @@ TEST(WheelsetAssembly, ConvectiveRowsAreTheCircumferentialDerivative) {
   // The revolved elements' interpolation error, second order in Δθ: a factor 4 per halving asymptotically,
   // 3.6 measured from 30° to 15° stations (pre-asymptotic); at least 3 asked.
   EXPECT_LT(quadratic_error[1], quadratic_error[0] / 3);
+}
+
+// The reflection y → −y of the revolved wheelset (eq. 2.6i) commutes with K and M to the mirror split's gate
+// and with the projected operators to the class projection's (eq. 2.7f). With the centrifugal prestress (as
+// railmodal-assemble makes it) A − K_σ carries the prestress solve's residual, so its defect is far above
+// K's: 1.8e-10 on the quick pipeline's wheelset, which a 1e-12 gate refused.
+TEST(WheelsetAssembly, TheReflectionCommutesWithEveryOperatorWithinItsGate) {
+  // The quick pipeline's mesh (pipelines/cases/wheelset-quick.mk): graded angular stations.
+  const rm::WheelsetDescription w = rm::load_wheelset(kPreset);
+  rm::WheelsetMeshOptions o;
+  o.section_size = 0.06;
+  o.tread_size = 0.01;
+  o.tread_depth = 0.02;
+  const double r0 = w.profile.taping_line_radius;
+  const Eigen::VectorXd stations = rm::angular_stations(
+      {.length = 2.0 * std::numbers::pi * r0, .h0 = 0.03, .graded_fraction = 0.5, .h_outer = 0.6}, r0);
+  const rm::StoredWheelsetMesh mesh{rm::revolve(rm::mesh_meridian(w, o), stations), w.density, r0};
+  const rmod::FeModel fe = rmod::assemble_wheelset(mesh, rmod::SolidMaterial{210e9, 0.3, mesh.density},
+                                                   rmod::PrimarySuspension{}, true);
+  ASSERT_TRUE(fe.mirror.has_value());
+  // The premise: the prestressed A's defect is above the split's 1e-12 (else this test would not test).
+  EXPECT_GT(rmod::mirror_asymmetry(fe.A, *fe.mirror), rmod::kMirrorInvariance);
+  for (const auto& [matrix, name] : {std::pair{&fe.K, "K"}, std::pair{&fe.M, "M"}}) {
+    const double defect = rmod::mirror_asymmetry(*matrix, *fe.mirror);
+    std::printf("[measured] max |RXR - X| / max |X| of %s: %.2e\n", name, defect);
+    EXPECT_LE(defect, rmod::kMirrorInvariance) << name;
+  }
+  for (const auto& [matrix, name] :
+       {std::pair{&fe.G, "G"}, std::pair{&fe.A, "A"}, std::pair{&fe.Cw, "Cw"}, std::pair{&fe.Kw, "Kw"}}) {
+    const double defect = rmod::mirror_asymmetry(*matrix, *fe.mirror);
+    std::printf("[measured] max |RXR - X| / max |X| of %s: %.2e\n", name, defect);
+    EXPECT_LE(defect, rmod::kProjectedMirrorInvariance) << name;
+  }
 }
