@@ -81,7 +81,7 @@ void times(const Sparse& a, Symmetry symmetry, const RowMajorMatrix& x, RowMajor
 
 // Y = A X and Z = |A| |X| in one pass over a symmetric, compressed A (its CSC arrays read as CSR), the
 // rows split between OpenMP threads: each entry and each row of X read once for both products (the quality
-// check's residual and its round-off floor, eq. 2.7a; paper rail: 3 s of its ~10 s less per 1000 modes).
+// check's residual and its round-off floor, eq. 2.7a; paper rail, 2000 modes: the check 31 s → 28 s).
 void times_with_magnitude(const Sparse& a, const RowMajorMatrix& x, RowMajorMatrix& y, RowMajorMatrix& z) {
   y.resize(a.rows(), x.cols());
   z.resize(a.rows(), x.cols());
@@ -98,6 +98,18 @@ void times_with_magnitude(const Sparse& a, const RowMajorMatrix& x, RowMajorMatr
       zi += std::abs(value[k]) * xj.cwiseAbs();
     }
   }
+}
+
+// S (rows.size() x n) with S(k, rows_k) = weights_k (1 without weights): S A is A's rows, weighted.
+Sparse row_selection(const std::vector<Eigen::Index>& rows, const std::vector<double>& weights,
+                     Eigen::Index n) {
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    entries.emplace_back(static_cast<Eigen::Index>(k), rows[k], weights.empty() ? 1.0 : weights[k]);
+  Sparse selection(static_cast<Eigen::Index>(rows.size()), n);
+  selection.setFromTriplets(entries.begin(), entries.end());
+  return selection;
 }
 
 // The chunk buffers of a pass over Φ's columns: kChunk columns of Φ row-major, A times them (row-major for
@@ -134,15 +146,7 @@ Eigen::MatrixXd project_chunked(const Sparse& a, const Eigen::MatrixXd& phi,
   // A's rows on the quadrature's DOFs, row-major (Eigen's OpenMP product splits them between threads): A Φ
   // is needed there only.
   Eigen::SparseMatrix<double, Eigen::RowMajor> rows_of_a;
-  if (!quadrature.dofs.empty()) {
-    std::vector<Eigen::Triplet<double>> ones;
-    ones.reserve(quadrature.dofs.size());
-    for (std::size_t k = 0; k < quadrature.dofs.size(); ++k)
-      ones.emplace_back(static_cast<Eigen::Index>(k), quadrature.dofs[k], quadrature.weights[k]);
-    Sparse weighted_selection(static_cast<Eigen::Index>(quadrature.dofs.size()), a.rows());
-    weighted_selection.setFromTriplets(ones.begin(), ones.end());
-    rows_of_a = weighted_selection * a;
-  }
+  if (!quadrature.dofs.empty()) rows_of_a = row_selection(quadrature.dofs, quadrature.weights, a.rows()) * a;
   Eigen::MatrixXd projected(m, m);
   ChunkBuffers chunk;
   for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
@@ -249,10 +253,7 @@ Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi,
   if (static_cast<Eigen::Index>(dofs.size()) == a.rows()) return project_chunked(a, phi, modes, quadrature);
   // A = Sᵀ A_s S with S the selection of the DOFs A touches: ΦᵀAΦ = (SΦ)ᵀ A_s (SΦ), the quadrature's
   // rows among them.
-  std::vector<Eigen::Triplet<double>> ones;
-  for (size_t i = 0; i < dofs.size(); ++i) ones.emplace_back(static_cast<Eigen::Index>(i), dofs[i], 1.0);
-  Sparse selection(static_cast<Eigen::Index>(dofs.size()), a.rows());
-  selection.setFromTriplets(ones.begin(), ones.end());
+  const Sparse selection = row_selection(dofs, {}, a.rows());
   const Sparse restricted = selection * a * selection.transpose();
   DofQuadrature on_used;
   for (std::size_t k = 0; k < quadrature.dofs.size(); ++k) {
