@@ -140,27 +140,45 @@ Eigen::ArrayXd squared_m_norms(const Matrix& y, const Matrix& my) {
   return y.cwiseProduct(my).colwise().sum().transpose().array();
 }
 
-// Y ← Q, M Y in `my`, with Y = V H + Q R: two passes of block classical Gram–Schmidt against V
-// (BLAS-3), each followed by Cholesky–QR. The first pass cancels most of Y (Y = OP X lies mostly in
-// the basis), so M Y is computed after it, not updated; the second cancels little and updates it. A
-// pass that cannot guarantee orthogonality (an ill-conditioned block, or in the second pass a column
-// that keeps less than 1/√2 of its norm: it was mostly in span V) is redone column by column.
+// Smallest eigenvalue of the unit-column Gram matrix YᵀMY for which one Gram–Schmidt pass is enough: the
+// Cholesky–QR after it multiplies the block's components along V (round-off, ~ε after a pass that kept
+// 1/√2 of each norm) by 1/√λ_min ≤ 4, and its own loss of orthogonality ε κ² stays below 16 ε (eq. 2.6g).
+constexpr double kSinglePassGram = 1.0 / 16.0;
+
+double smallest_unit_gram_eigenvalue(const Matrix& y, const Matrix& my) {
+  Matrix gram = transposed_product(y, my);
+  const Vector inverse = gram.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseInverse();
+  gram = inverse.asDiagonal() * (0.5 * (gram + gram.transpose())) * inverse.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Matrix> eigen(gram, Eigen::EigenvaluesOnly);
+  return eigen.info() == Eigen::Success ? eigen.eigenvalues()(0) : 0.0;  // NaN columns: two passes
+}
+
+// Y ← Q, M Y in `my`, with Y = V H + Q R: passes of block classical Gram–Schmidt against V (BLAS-3), M Y
+// recomputed after each (a sparse product: cheaper than updating it by M V once V has more columns than M
+// has entries per row, and free of the update's round-off). One pass is enough when it kept more than 1/√2
+// of every column's norm (ARPACK's DGKS test) and the block is well conditioned (kSinglePassGram): the
+// normal case after the recurrence's local step (expand), which leaves Y nearly M-orthogonal to V. Otherwise
+// Cholesky–QR and a second pass; a pass that cannot guarantee orthogonality (an ill-conditioned block, or in
+// the second pass a column that keeps less than 1/√2 of its norm: it was mostly in span V) is redone
+// column by column.
 Projection orthonormalise(const Columns& v, const Columns& mv, const Sparse& mass, Matrix& y, Matrix& my,
                           std::mt19937_64& random) {
   const Eigen::Index w = y.cols();
   Projection total{Matrix::Zero(v.cols(), w), Matrix::Identity(w, w)};
+  my = symmetric_times(mass, y);
   for (int pass = 0; pass < 2; ++pass) {
+    const Eigen::ArrayXd before = squared_m_norms(y, my);
     Projection step{transposed_product(mv, y), {}};
+    subtract_product(y, v, step.c);
+    my = symmetric_times(mass, y);
+    const bool kept = (squared_m_norms(y, my) >= kKeptNorm * kKeptNorm * before).all();
+    const bool last = pass == 1 || (kept && smallest_unit_gram_eigenvalue(y, my) >= kSinglePassGram);
     std::optional<Matrix> r;
-    if (pass == 0) {
-      subtract_product(y, v, step.c);
-      my = symmetric_times(mass, y);
-      r = cholesky_qr(y, my);
-    } else {
-      const Eigen::ArrayXd before = squared_m_norms(y, my);
-      subtract_product(y, v, step.c);
-      subtract_product(my, mv, step.c);
-      if ((squared_m_norms(y, my) >= kKeptNorm * kKeptNorm * before).all()) r = cholesky_qr(y, my);
+    if (kept || pass == 0) r = cholesky_qr(y, my);
+    // Closing after one pass: Cholesky–QR once more on the block alone (no pass over V), which takes its
+    // columns' mutual orthogonality from ε κ² back to ε.
+    if (r && last) {
+      if (const std::optional<Matrix> again = cholesky_qr(y, my)) r = (*again * *r).eval();
     }
     if (r) {
       step.r = std::move(*r);
@@ -172,6 +190,7 @@ Projection orthonormalise(const Columns& v, const Columns& mv, const Sparse& mas
     // Y₀ = V C + Y R before the pass, Y = V C' + Q R' in it: Y₀ = V (C + C' R) + Q R' R.
     total.c += step.c * total.r;
     total.r = step.r * total.r;
+    if (last || !r) break;
   }
   return total;
 }
@@ -183,6 +202,7 @@ Projection orthonormalise(const Columns& v, const Columns& mv, const Sparse& mas
 struct Basis {
   Matrix v, mv, t, coupling;
   Eigen::Index size = 0, next = 0;
+  Eigen::Index coupled_from = 0;  // B's columns before this one are zero (all but the last block's)
 };
 
 void set_next_block(Basis& basis, const Matrix& x, const Matrix& mx) {
@@ -191,24 +211,31 @@ void set_next_block(Basis& basis, const Matrix& x, const Matrix& mx) {
   basis.mv.middleCols(basis.size, basis.next) = mx;
 }
 
-// Adds the next block X to the basis: Y = OP X = (K − σM)⁻¹ (M X), one solve for all its columns,
-// orthonormalised against the basis. T's new columns from the recurrence, as ARPACK's: Bᵀ above the
-// diagonal block, Xᵀ M Y on it; the projections on the older vectors, zero in exact arithmetic, are
-// the solve's forward error (~ ε κ(K − σM) θ_max, above the tolerance of the small |θ| wanted) and
-// round-off, removed from the vectors by the reorthogonalisation and left out of T, so that they do
-// not hold back the convergence test (eq. 2.6g).
+// Adds the next block X to the basis: Y = OP X = (K − σM)⁻¹ (M X), one solve for all its columns. First
+// the recurrence's local step, Y ← Y − X A − V Bᵀ with A = (M X)ᵀ Y and the known coupling B (its nonzero
+// columns only: the last block's, or the kept Ritz vectors' after a restart), which removes the bulk of Y
+// reading one block of V; then Y is orthonormalised against the whole basis. T's new columns from the
+// recurrence, as ARPACK's: Bᵀ above the diagonal block, Xᵀ M Y on it; the projections on the older vectors,
+// zero in exact arithmetic, are the solve's forward error (~ ε κ(K − σM) θ_max, above the tolerance of the
+// small |θ| wanted) and round-off, removed from the vectors by the reorthogonalisation and left out of T,
+// so that they do not hold back the convergence test (eq. 2.6g).
 void expand(ShiftedPencil& pencil, const Sparse& mass, Basis& basis, std::mt19937_64& random) {
-  const Eigen::Index c = basis.size, w = basis.next, p = c + w;
+  const Eigen::Index c = basis.size, w = basis.next, p = c + w, from = basis.coupled_from;
   Matrix y = basis.mv.middleCols(c, w), my;
   pencil.solve(y.data(), w);
-  const Projection projection =
-      orthonormalise(basis.v.leftCols(p), basis.mv.leftCols(p), mass, y, my, random);
+  Matrix local = Matrix::Zero(p - from, w);
+  local.topRows(c - from) = basis.coupling.middleCols(from, c - from).transpose();
+  local.bottomRows(w) = transposed_product(basis.mv.middleCols(c, w), y);
+  subtract_product(y, basis.v.middleCols(from, p - from), local);
+  Projection projection = orthonormalise(basis.v.leftCols(p), basis.mv.leftCols(p), mass, y, my, random);
+  projection.c.bottomRows(w) += local.bottomRows(w);
   basis.t.block(0, c, c, w) = basis.coupling.transpose();
   basis.t.block(c, 0, w, c) = basis.coupling;
   basis.t.block(c, c, w, w) = 0.5 * (projection.c.bottomRows(w) + projection.c.bottomRows(w).transpose());
   basis.size = p;
   basis.coupling = Matrix::Zero(y.cols(), p);
   basis.coupling.rightCols(w) = projection.r;
+  basis.coupled_from = c;
   set_next_block(basis, y, my);
 }
 
@@ -256,6 +283,7 @@ void restart(Basis& basis, const Ritz& ritz, Eigen::Index keep) {
   }
   basis.t.topLeftCorner(keep, keep) = ritz.theta.head(keep).asDiagonal();
   basis.coupling = basis.coupling * s;
+  basis.coupled_from = 0;
   basis.size = keep;
 }
 

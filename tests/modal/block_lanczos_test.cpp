@@ -165,7 +165,11 @@ TEST(BlockLanczos, GrowsInPlaceUntilTheNearestReachTheBound) {
   const Cube cube = q1_cube(10);
   const double sigma = shift_in_gap(cube.exact, 299);
   constexpr Eigen::Index kNev = 40;
-  const double bound = nearest(cube.exact, sigma, 100).front();  // the reach of about 100 nearest
+  // The reach of about 100 nearest, in the gap below the lowest of them (a bound on an eigenvalue would count
+  // its computed copies on either side by round-off).
+  const double reach = nearest(cube.exact, sigma, 100).front();
+  const auto lowest = std::lower_bound(cube.exact.begin(), cube.exact.end(), reach * (1.0 - 1e-9));
+  const double bound = 0.5 * (*std::prev(lowest) + *lowest);
   ShiftedPencil pencil(cube.stiffness, cube.mass);
   pencil.factorize(sigma);
   const Pairs pairs = block_nearest_eigenpairs(pencil, cube.mass, kNev, {}, bound);
