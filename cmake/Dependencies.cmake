@@ -81,6 +81,25 @@ add_library(railmodal::mumps INTERFACE IMPORTED)
 target_include_directories(railmodal::mumps INTERFACE ${MUMPS_INCLUDE_DIR} ${MUMPS_SEQ_INCLUDE_DIR})
 target_link_libraries(railmodal::mumps INTERFACE ${MUMPS_LIBRARIES} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
 
+# Optional: OpenMPI and the MPI build of MUMPS (libmumps-dev), for build/bin/mpi/railmodal-eigs (slices and
+# symmetry classes over ranks, docs/usage.md). Both MUMPS builds export the same symbols: an executable links
+# one of them (modal/CMakeLists.txt chooses by its RAILMODAL_MPI property).
+find_package(MPI QUIET COMPONENTS CXX)
+find_library(MUMPS_MPI_dmumps_LIBRARY dmumps)
+find_library(MUMPS_MPI_mumps_common_LIBRARY mumps_common)
+if(MPI_CXX_FOUND AND MUMPS_MPI_dmumps_LIBRARY AND MUMPS_MPI_mumps_common_LIBRARY)
+  set(RAILMODAL_WITH_MPI ON)
+  add_library(railmodal::mumps_mpi INTERFACE IMPORTED)
+  target_include_directories(railmodal::mumps_mpi INTERFACE ${MUMPS_INCLUDE_DIR})
+  target_link_libraries(railmodal::mumps_mpi INTERFACE ${MUMPS_MPI_dmumps_LIBRARY}
+    ${MUMPS_MPI_mumps_common_LIBRARY} MPI::MPI_CXX ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
+  message(STATUS "railmodal: MPI and the MPI MUMPS found: building bin/mpi/railmodal-eigs")
+else()
+  set(RAILMODAL_WITH_MPI OFF)
+  message(STATUS "railmodal: no MPI or no MPI MUMPS (Debian openmpi-bin, libopenmpi-dev, libmumps-dev): "
+                 "bin/mpi/railmodal-eigs and its test are not built")
+endif()
+
 # FFTW (double precision): the backend of Eigen's FFT for roughness profiles of any length.
 railmodal_import_library(fftw fftw3.h fftw3 "FFTW 3" libfftw3-dev)
 

@@ -15,7 +15,6 @@ add_library(railmodal_modal
   moving_load_closed_form.cpp
   reduced_model.cpp
   rotating_frame.cpp
-  shifted_pencil.cpp
   solid_assembly.cpp
   solid_element.cpp
   static_correction.cpp
@@ -24,7 +23,23 @@ add_library(railmodal_modal
 )
 target_include_directories(railmodal_modal PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railmodal_modal PUBLIC railmodal_common railmodal_mesher
-  PRIVATE railmodal::suitesparse railmodal::mumps railmodal::arpack OpenMP::OpenMP_CXX)
+  PRIVATE railmodal::suitesparse railmodal::arpack OpenMP::OpenMP_CXX)
+
+# The shifted pencils' LDLᵀ (the only source that calls MUMPS), once per MUMPS build: the sequential one for
+# every executable, the MPI one (MPI_COMM_SELF per rank) for those whose RAILMODAL_MPI property is set.
+add_library(railmodal_shifted_pencil shifted_pencil.cpp)
+target_include_directories(railmodal_shifted_pencil PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(railmodal_shifted_pencil PUBLIC railmodal_common PRIVATE railmodal::mumps)
+if(RAILMODAL_WITH_MPI)
+  add_library(railmodal_shifted_pencil_mpi shifted_pencil.cpp)
+  target_include_directories(railmodal_shifted_pencil_mpi PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(railmodal_shifted_pencil_mpi PRIVATE RAILMODAL_WITH_MPI)
+  target_link_libraries(railmodal_shifted_pencil_mpi PUBLIC railmodal_common PRIVATE railmodal::mumps_mpi)
+  target_link_libraries(railmodal_modal INTERFACE
+    $<IF:$<BOOL:$<TARGET_PROPERTY:RAILMODAL_MPI>>,railmodal_shifted_pencil_mpi,railmodal_shifted_pencil>)
+else()
+  target_link_libraries(railmodal_modal INTERFACE railmodal_shifted_pencil)
+endif()
 
 # Stage tools: mesh -> FE matrices -> base modes / reduced model -> static correction; closed-form reference.
 foreach(tool railmodal-assemble railmodal-eigs railmodal-static railmodal-beam-analytic
@@ -32,3 +47,13 @@ foreach(tool railmodal-assemble railmodal-eigs railmodal-static railmodal-beam-a
   add_executable(${tool} tools/${tool}.cpp)
   target_link_libraries(${tool} PRIVATE railmodal_modal)
 endforeach()
+
+# railmodal-eigs on MPI (modal/mpi_slicing.*): the same source and options, slices and symmetry classes over
+# the ranks of `mpirun -np N build/bin/mpi/railmodal-eigs ...`.
+if(RAILMODAL_WITH_MPI)
+  add_executable(railmodal-eigs-mpi tools/railmodal-eigs.cpp mpi_slicing.cpp)
+  set_target_properties(railmodal-eigs-mpi PROPERTIES OUTPUT_NAME railmodal-eigs RAILMODAL_MPI ON
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/mpi)
+  target_compile_definitions(railmodal-eigs-mpi PRIVATE RAILMODAL_WITH_MPI)
+  target_link_libraries(railmodal-eigs-mpi PRIVATE railmodal_modal MPI::MPI_CXX)
+endif()

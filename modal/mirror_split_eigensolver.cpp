@@ -17,6 +17,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <numeric>
 #include <optional>
 #include <tuple>
 #include <utility>
@@ -254,20 +255,21 @@ class ClassCounts {
   std::unique_ptr<blas::SerialKernels> serial_;  // each process on one core while both count
 };
 
-// A limit λ* with target ≤ N(λ*) ≤ target + target/50 + 8, N the count of both classes (eq. 2.6i): secant
-// steps on log N against log λ inside the bracket found so far, from λ₀ = λ_scale · target/n, the first
-// step with N ∝ λ^(1/2), the count of a waveguide's branches (a rail's; a solid's grows as λ^(3/2)). Where
-// a cluster makes N jump past the window, the bracket closes on it and its top is taken (more modes).
-std::pair<double, std::array<Index, 2>> limit_for_count(ClassCounts& counts, Index target,
-                                                        double lambda_scale, Index dof_count) {
+}  // namespace
+
+// Secant steps on log N against log λ inside the bracket found so far, from λ₀ = λ_scale · target/n, the
+// first step with N ∝ λ^(1/2), the count of a waveguide's branches (a rail's; a solid's grows as λ^(3/2)).
+// Where a cluster makes N jump past the window, the bracket closes on it and its top is taken (more modes).
+std::pair<double, std::vector<Index>> limit_for_count(const std::function<std::vector<Index>(double)>& counts,
+                                                      Index target, double lambda_scale, Index dof_count) {
   const Index slack = target / 50 + 8;
   double lambda = lambda_scale * static_cast<double>(target) / static_cast<double>(dof_count);
   double low = 0.0, high = std::numeric_limits<double>::infinity();
-  std::array<Index, 2> high_counts{};
+  std::vector<Index> high_counts;
   std::optional<std::pair<double, double>> previous;  // (log λ, log N)
   for (int step = 0; step < 200; ++step) {
-    const std::array<Index, 2> below = counts.below(lambda);
-    const Index total = below[0] + below[1];
+    const std::vector<Index> below = counts(lambda);
+    const Index total = std::accumulate(below.begin(), below.end(), Index{0});
     if (total >= target && total <= target + slack) return {lambda, below};
     if (total < target) {
       low = lambda;
@@ -293,7 +295,34 @@ std::pair<double, std::array<Index, 2>> limit_for_count(ClassCounts& counts, Ind
                                 " to ", target + slack, " modes"));
 }
 
-}  // namespace
+void require_mirror_invariant(const Sparse& stiffness, const Sparse& mass, const MirrorMap& mirror) {
+  validate(mirror, stiffness.rows(), "mirror split");
+  for (const auto& [matrix, what] : {std::pair{&stiffness, "stiffness"}, std::pair{&mass, "mass"}}) {
+    if (const double asymmetry = mirror_asymmetry(*matrix, mirror); !(asymmetry <= kMirrorInvariance)) {
+      throw InputError(log::cat(
+          "mirror split: the ", what,
+          " matrix is not invariant under the mirror map (max |RAR - A| / max |A| = ", asymmetry, ")"));
+    }
+  }
+}
+
+// The classes are M-orthogonal (TᵀMT' = 0 for a mirror-invariant M): no further pass.
+EigenPairs merge_class_modes(const std::array<EigenPairs, 2>& found, const Sparse& even_basis,
+                             const Sparse& odd_basis, Index m) {
+  const std::array<const Sparse*, 2> bases{&even_basis, &odd_basis};
+  EigenPairs merged{Eigen::VectorXd(m), Eigen::MatrixXd(even_basis.rows(), m)};
+  std::array<Index, 2> next{0, 0};
+  for (Index k = 0; k < m; ++k) {
+    auto omega_of = [&](int c) {
+      return next[c] < found[c].omega.size() ? found[c].omega(next[c])
+                                             : std::numeric_limits<double>::infinity();
+    };
+    const int c = omega_of(0) <= omega_of(1) ? 0 : 1;
+    merged.omega(k) = omega_of(c);
+    merged.shapes.col(k).noalias() = *bases[c] * found[c].shapes.col(next[c]++);
+  }
+  return merged;
+}
 
 MirrorSplitEigensolver::MirrorSplitEigensolver(const SymmetricEigensolver& per_class, MirrorMap mirror,
                                                bool concurrent)
@@ -302,14 +331,7 @@ MirrorSplitEigensolver::MirrorSplitEigensolver(const SymmetricEigensolver& per_c
 EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const Sparse& mass,
                                                 const ModeSelection& selection) const {
   const Index n = stiffness.rows();
-  validate(mirror_, n, "mirror split");
-  for (const auto& [matrix, what] : {std::pair{&stiffness, "stiffness"}, std::pair{&mass, "mass"}}) {
-    if (const double asymmetry = mirror_asymmetry(*matrix, mirror_); !(asymmetry <= kMirrorInvariance)) {
-      throw InputError(log::cat(
-          "mirror split: the ", what,
-          " matrix is not invariant under the mirror map (max |RAR - A| / max |A| = ", asymmetry, ")"));
-    }
-  }
+  require_mirror_invariant(stiffness, mass, mirror_);
   validate(selection, n - 1, n);
 
   // 1. The class pencils TᵀKT, TᵀMT (eqs. 2.6i–2.6j).
@@ -330,8 +352,13 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
   {
     ClassCounts counts(classes, concurrent_);
     if (selection.count) {
-      std::tie(lambda_limit, counted) =
-          limit_for_count(counts, *selection.count, one_norm(stiffness) / one_norm(mass), n);
+      const auto [limit, below] = limit_for_count(
+          [&](double lambda) {
+            const std::array<Index, 2> both = counts.below(lambda);
+            return std::vector<Index>(both.begin(), both.end());
+          },
+          *selection.count, one_norm(stiffness) / one_norm(mass), n);
+      lambda_limit = limit, counted = {below[0], below[1]};
     } else {
       lambda_limit = std::pow(2.0 * std::numbers::pi * *selection.max_frequency_hz, 2);
       counted = counts.below(lambda_limit);
@@ -365,19 +392,9 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
         return pairs;
       });
 
-  // 4. Merge in ascending ω, φ = T ψ; the classes are M-orthogonal (TᵀMT' = 0 for a mirror-invariant M).
-  const Index m = selection.count.value_or(counted[0] + counted[1]);
-  EigenPairs merged{Eigen::VectorXd(m), Eigen::MatrixXd(n, m)};
-  std::array<Index, 2> next{0, 0};
-  for (Index k = 0; k < m; ++k) {
-    auto omega_of = [&](int c) {
-      return next[c] < found[c].omega.size() ? found[c].omega(next[c])
-                                             : std::numeric_limits<double>::infinity();
-    };
-    const int c = omega_of(0) <= omega_of(1) ? 0 : 1;
-    merged.omega(k) = omega_of(c);
-    merged.shapes.col(k).noalias() = classes[c].basis * found[c].shapes.col(next[c]++);
-  }
+  // 4. Merge in ascending ω, φ = T ψ.
+  EigenPairs merged = merge_class_modes(found, classes[0].basis, classes[1].basis,
+                                        selection.count.value_or(counted[0] + counted[1]));
   log::info("mirror split: the classes solved in ", clock.lap(), " s, merged");
   return merged;
 }

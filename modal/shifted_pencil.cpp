@@ -1,6 +1,9 @@
 #include "modal/shifted_pencil.hpp"
 
 #include <dmumps_c.h>
+#ifdef RAILMODAL_WITH_MPI
+#include <mpi.h>
+#endif
 
 #include <chrono>
 #include <cmath>
@@ -14,7 +17,17 @@ namespace railmodal::modal {
 
 namespace {
 
-constexpr MUMPS_INT kUseComm = -987654;     // MUMPS's "default communicator" (sequential library)
+#ifdef RAILMODAL_WITH_MPI
+// The MPI MUMPS on this rank alone: each rank factorises its own shifts (modal/mpi_slicing.hpp).
+MUMPS_INT rank_communicator() {
+  return static_cast<MUMPS_INT>(MPI_Comm_c2f(MPI_COMM_SELF));
+}
+#else
+constexpr MUMPS_INT kUseComm = -987654;  // MUMPS's "default communicator" (sequential library)
+MUMPS_INT rank_communicator() {
+  return kUseComm;
+}
+#endif
 constexpr MUMPS_INT kGeneralSymmetric = 2;  // SYM = 2: LDLᵀ with 1x1 and 2x2 pivots, any inertia
 constexpr MUMPS_INT kMetisOrdering = 5;     // the smallest factors on the rail meshes (quick: 2.6e7 entries)
 constexpr int kWorkspaceRetries = 3;
@@ -79,7 +92,7 @@ ShiftedPencil::ShiftedPencil(const Eigen::SparseMatrix<double>& stiffness,
   }
   m.values.resize(m.k_upper.size());
 
-  m.id.comm_fortran = kUseComm;
+  m.id.comm_fortran = rank_communicator();
   m.id.par = 1;
   m.id.sym = kGeneralSymmetric;
   m.call(-1);                                         // initialise

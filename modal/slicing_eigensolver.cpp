@@ -89,6 +89,16 @@ Pairs nearest_eigenpairs(ShiftedPencil& pencil, a_int nev) {
 // grows nev in place until they reach down to the given λ, if one is given; ARPACK ignores it.
 using NearestPairs = std::function<Pairs(ShiftedPencil&, Eigen::Index, std::optional<double>)>;
 
+// The backend the options name.
+NearestPairs nearest_pairs(const SlicingOptions& options, const Sparse& mass) {
+  return [&options, &mass](ShiftedPencil& shifted, Eigen::Index nev, std::optional<double> reach_down_to) {
+    if (options.lanczos == SlicingOptions::Lanczos::arpack) {
+      return nearest_eigenpairs(shifted, static_cast<a_int>(nev));
+    }
+    return block_nearest_eigenpairs(shifted, mass, nev, {.block_size = options.block_size}, reach_down_to);
+  };
+}
+
 // One Lanczos run at the shift σ: its modes, the interval they cover and the
 // inertia count at σ that comes with the factorisation the run used. The nev
 // eigenvalues nearest σ are all those within `reach` of it (eq. 2.6c).
@@ -247,13 +257,7 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   // 1. σ₀ < 0 below every eigenvalue (K − σ₀M is definite even with rigid-body
   //    modes, eq. 2.6e); an eigenvalue below it means K is indefinite.
   ShiftedPencil pencil(stiffness, mass);
-  const NearestPairs nearest = [&](ShiftedPencil& shifted, Eigen::Index nev,
-                                   std::optional<double> reach_down_to) {
-    if (options_.lanczos == SlicingOptions::Lanczos::arpack) {
-      return nearest_eigenpairs(shifted, static_cast<a_int>(nev));
-    }
-    return block_nearest_eigenpairs(shifted, mass, nev, {.block_size = options_.block_size}, reach_down_to);
-  };
+  const NearestPairs nearest = nearest_pairs(options_, mass);
   // A frequency limit's inertia count N_stop: the size of the last run (closing_run).
   std::optional<Eigen::Index> count_stop = selection.count_below_max_frequency;
   if (std::isfinite(lambda_stop) && !count_stop) {
@@ -386,6 +390,56 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   }
   m_orthonormalise_ascending(mass, all.vectors);
   return {all.lambda.head(m).cwiseMax(0.0).cwiseSqrt(), std::move(all.vectors)};
+}
+
+Pairs slice_modes(ShiftedPencil& pencil, const Sparse& mass, double lower, Eigen::Index count_lower,
+                  double upper, Eigen::Index count_upper, double lambda_scale,
+                  const SlicingOptions& options) {
+  const Eigen::Index count = count_upper - count_lower;
+  if (count == 0) return {Eigen::VectorXd(0), Eigen::MatrixXd(pencil.size(), 0)};
+  const NearestPairs nearest = nearest_pairs(options, mass);
+  // The first slice's shift at its lower end σ₀ < 0 (eq. 2.6e), as the sweep's first run: a Ritz value's
+  // error is ~ tol |λ − σ|, relative to λ at most tol (λ − σ₀)/λ ≈ tol (the lowest modes at ~ tol (b/λ₁)
+  // from the middle: 2e-9 on the 1896-DOF rail). Every other slice's in the middle: a nearest set reaching
+  // down to `lower` reaches up to `upper` (eq. 2.6c), and (λ − σ)/λ < 1 in it.
+  const bool first = lower <= 0.0;
+  double shift = first ? lower : 0.5 * (lower + upper);
+  // The slice and the modes nearer than its far end outside it (a fifth more where the density varies
+  // little across the slice); at least four blocks, as for the sweep's runs.
+  Eigen::Index nev = std::max(count + count / 5 + options.block_size, 4 * options.block_size);
+  pencil.factorize(shift);
+  auto covering_run = [&] {
+    Run run = run_at_shift(pencil, nev, nearest, first ? std::nullopt : std::optional<double>(lower));
+    for (int growth = 0; growth < 3 && (run.bottom() > lower || run.top() < upper) && nev < pencil.size() - 1;
+         ++growth) {
+      nev = nev * 3 / 2;
+      run = run_at_shift(pencil, nev, nearest);
+    }
+    return run;
+  };
+  Run run = covering_run();
+  // Zero-frequency modes nearest σ₀ hold the flexible ones' Ritz vectors at ρ ~ 1e-8: once the run has
+  // found them all, it is repeated at σ₁ = −λ_f, λ_f the lowest flexible λ found (as the sweep's first run).
+  const Eigen::ArrayXd& found_lambda = run.modes.lambda.array();
+  const double lambda_zero = kZeroEigenvalue * lambda_scale;
+  if (first && (found_lambda <= lambda_zero).any() && (found_lambda > lambda_zero).any()) {
+    shift = std::min(lower, -(found_lambda > lambda_zero).select(found_lambda, lambda_scale).minCoeff());
+    pencil.factorize(shift);
+    run = covering_run();
+  }
+  for (int attempt = 0;; ++attempt) {
+    Pairs slice = modes_in(run, lower, upper);
+    if (slice.lambda.size() == count) return slice;
+    const std::string where =
+        log::cat("slice [", hz(lower), ", ", hz(upper), "] Hz: ", slice.lambda.size(), " modes found");
+    if (attempt > 0) {
+      throw NumericalError(log::cat("slicing eigensolver: ", where, " but the inertia count is ", count,
+                                    " (a mode was missed)"));
+    }
+    nev = 2 * std::max<Eigen::Index>(nev, run.modes.lambda.size());
+    log::warn(where, ", inertia ", count, "; retrying with nev = ", nev);
+    run = covering_run();
+  }
 }
 
 Eigen::Index count_eigenvalues_below(const Sparse& stiffness, const Sparse& mass, double sigma) {

@@ -39,6 +39,19 @@ class SlicingEigensolver final : public SymmetricEigensolver {
   SlicingOptions options_;
 };
 
+class ShiftedPencil;
+
+// The modes of one slice (lower, upper] of the pencil (K, M) whose inertia counts at both ends are known
+// (eq. 2.6b), independent of the other slices (modal/mpi_slicing.hpp): one run at the middle of the slice
+// (the first slice's at its lower end σ₀ < 0, eq. 2.6e), its nev grown until the nearest set covers the
+// slice (eq. 2.6c), the modes inside it checked against count_upper − count_lower (eq. 2.6d) and the run
+// repeated once with twice the nev; a second mismatch is a NumericalError naming the slice. Ascending λ,
+// not M-orthonormalised against other slices (eq. 2.6f). `lambda_scale` = ‖K‖₁/‖M‖₁: the scale of the
+// zero-frequency modes (eq. 2.7d) in the first slice.
+Pairs slice_modes(ShiftedPencil& pencil, const Eigen::SparseMatrix<double>& mass, double lower,
+                  Eigen::Index count_lower, double upper, Eigen::Index count_upper, double lambda_scale,
+                  const SlicingOptions& options);
+
 // Number of eigenvalues λ < σ of K φ = λ M φ (M SPD): the negative pivots of
 // the LDLᵀ of K − σM (Sylvester's law of inertia, eq. 2.6b). NumericalError
 // when σ is (numerically) an eigenvalue.

@@ -8,6 +8,7 @@
 //   railmodal-eigs --fe rail.fe.h5 --modes 500 --solver slicing --lanczos arpack -o rail.modes.h5
 //   railmodal-eigs --fe rail.fe.h5 --modes 500 --symmetry none -o rail.modes.h5
 //   railmodal-eigs --fe wheelset.fe.h5 --modes 400 --base free -o wheelset-free.modes.h5
+//   mpirun -np 4 build/bin/mpi/railmodal-eigs --fe rail.fe.h5 --modes 2000 --solver slicing -o rail.modes.h5
 //
 // Description: the base modes (K + Kw) φ = ω² M φ of a moving-frame FE model
 // (docs/formulation.md §2, eq. 2.6), M-normalised and ascending, each checked
@@ -22,6 +23,9 @@
 // content (eqs. 2.7b–2.7d): rigid-body modes are stored as such, any other zero mode (a mechanism) fails.
 // --base free solves K φ = ω² M φ instead (a free wheelset's six rigid-body modes) and stores ΦᵀKwΦ, the
 // suspension (or bed) as a projected coupling stiffness (eq. 2.8a).
+// Built with RAILMODAL_WITH_MPI (build/bin/mpi/railmodal-eigs, the same options): the slicing solver's
+// symmetry classes and slices over the MPI ranks (modal/mpi_slicing.hpp), the checks, projection and
+// artifact on rank 0; a dense solve on rank 0 alone. A failure on any rank ends the job (MPI_Abort).
 #include <algorithm>
 #include <memory>
 #include <numbers>
@@ -37,22 +41,31 @@
 #include "modal/mirror_split_eigensolver.hpp"
 #include "modal/reduced_model.hpp"
 #include "modal/slicing_eigensolver.hpp"
+#ifdef RAILMODAL_WITH_MPI
+#include "modal/mpi_slicing.hpp"
+#endif
 
 namespace {
 
 // Above this many DOFs the dense solve (O(n³), n² memory) loses to slicing.
 constexpr Eigen::Index kAutoSlicingDofs = 3000;
 
+bool uses_slicing(const std::string& name, Eigen::Index dofs) {
+  return name == "slicing" || (name == "auto" && dofs > kAutoSlicingDofs);
+}
+
 std::unique_ptr<railmodal::modal::SymmetricEigensolver> make_solver(
     const std::string& name, Eigen::Index dofs, const railmodal::modal::SlicingOptions& slicing_options) {
-  const bool slicing = name == "slicing" || (name == "auto" && dofs > kAutoSlicingDofs);
-  if (!slicing) return std::make_unique<railmodal::modal::DenseEigensolver>();
+  if (!uses_slicing(name, dofs)) return std::make_unique<railmodal::modal::DenseEigensolver>();
   return std::make_unique<railmodal::modal::SlicingEigensolver>(slicing_options);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef RAILMODAL_WITH_MPI
+  const railmodal::modal::mpi::Session mpi(argc, argv);
+#endif
   railmodal::StageTool tool("eigs", "Base modes and reduced model of a moving-frame FE model.");
 
   // 1. Options: the FE model, which modes (a count or a frequency limit),
@@ -109,7 +122,7 @@ int main(int argc, char** argv) {
                   "projected on them (eq. 2.8a)")
       ->check(CLI::IsMember({"attached", "free"}));
 
-  return tool.run(argc, argv, [&] {
+  const int status = tool.run(argc, argv, [&] {
     railmodal::modal::ModeSelection selection;
     if (modes_option->count()) selection.count = modes;
     if (frequency_option->count()) selection.max_frequency_hz = max_frequency;
@@ -130,11 +143,26 @@ int main(int argc, char** argv) {
     const railmodal::modal::SparseMatrix stiffness = railmodal::modal::base_stiffness(fe, base);
     const auto solver = make_solver(solver_name, fe.dof_count(), slicing);
     std::unique_ptr<railmodal::modal::SymmetricEigensolver> split;
+#ifdef RAILMODAL_WITH_MPI
+    // On MPI the slices and classes over the ranks (no fork); a dense solve on rank 0 alone.
+    if (uses_slicing(solver_name, fe.dof_count())) {
+      split = std::make_unique<railmodal::modal::mpi::MpiSlicingEigensolver>(
+          slicing, symmetry == "auto" ? fe.mirror : std::nullopt, MPI_COMM_WORLD);
+    } else if (!mpi.root()) {
+      return;
+    } else if (symmetry == "auto" && fe.mirror) {
+      split = std::make_unique<railmodal::modal::MirrorSplitEigensolver>(*solver, *fe.mirror, false);
+    }
+#else
     if (symmetry == "auto" && fe.mirror) {
       split = std::make_unique<railmodal::modal::MirrorSplitEigensolver>(
           *solver, *fe.mirror, railmodal::modal::blas::threads() >= 2);
     }
+#endif
     railmodal::modal::EigenPairs pairs = (split ? *split : *solver).lowest_modes(stiffness, fe.M, selection);
+#ifdef RAILMODAL_WITH_MPI
+    if (!mpi.root()) return;  // rank 0 checks, projects and writes
+#endif
     railmodal::log::info("solved for ", pairs.omega.size(), " modes in ", clock.lap(), " s");
 
     // 4. Check every mode independently of the solver (eq. 2.7), the zero-frequency ones by their
@@ -182,4 +210,8 @@ int main(int argc, char** argv) {
                          quality.max_relative_residual, ", M-orthonormality error ",
                          quality.orthonormality_error);
   });
+#ifdef RAILMODAL_WITH_MPI
+  if (status != railmodal::exit_ok && mpi.size() > 1) mpi.abort(status);
+#endif
+  return status;
 }

@@ -42,3 +42,12 @@ add_dependencies(wheelset_export_test railmodal-mesh-wheelset railmodal-assemble
 # Issue 13's rotation check on a thin ring: fixed-frame (Eulerian) against rotating-frame (Lagrangian)
 # eigenvalues shifted by kΩ under circumferential refinement, and Bryan's factor.
 railmodal_add_test(rotation_check_test SOURCES rotation_check_test.cpp LIBS railmodal_modal)
+# The modal stage on MPI: mpirun -np 2 and -np 1 of bin/mpi/railmodal-eigs against bin/railmodal-eigs (same ω
+# and subspaces), and a failing job's status. Only with MPI and the MPI MUMPS (cmake/Dependencies.cmake).
+if(RAILMODAL_WITH_MPI)
+  railmodal_add_test(mpi_eigs_test SOURCES mpi_eigs_test.cpp LIBS railmodal_modal)
+  target_compile_definitions(mpi_eigs_test PRIVATE RAILMODAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_eigs_test railmodal-mesh-rail railmodal-assemble railmodal-eigs railmodal-eigs-mpi)
+else()
+  message(STATUS "railmodal: mpi_eigs_test skipped (no MPI or no MPI MUMPS)")
+endif()

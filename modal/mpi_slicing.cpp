@@ -1,0 +1,520 @@
+#include "modal/mpi_slicing.hpp"
+
+#include <cblas.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <numeric>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "common/error.hpp"
+#include "common/log.hpp"
+#include "modal/mirror_split_eigensolver.hpp"
+#include "modal/shifted_pencil.hpp"
+
+namespace railmodal::modal::mpi {
+
+namespace {
+
+using Sparse = Eigen::SparseMatrix<double>;
+using Index = Eigen::Index;
+
+// A neighbour of a slice boundary nearer than this (relative) is in the same cluster: its vectors are then
+// accurate only as a subspace computed in one run (a Ritz vector's angle error is ~ residual / gap), so the
+// two slices are solved again as one (eq. 2.6n).
+constexpr double kBoundaryGap = 1e-4;
+// MPI counts are int: the modes travel in messages of at most 2^27 doubles (1 GiB).
+constexpr Index kMessageDoubles = Index{1} << 27;
+
+double hz(double lambda) {
+  return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
+}
+
+// One symmetry class (eq. 2.6i), or the whole model: its pencil, its inertia counts known on every rank,
+// and this rank's factorisation, made at its first use.
+struct SymmetryClass {
+  std::string name;
+  Sparse basis;  // T_c; empty for the whole model
+  Sparse stiffness, mass;
+  double lambda_scale = 0.0;       // ‖K‖₁/‖M‖₁ of the class pencil
+  std::map<double, Index> counts;  // λ → ν(λ) (eq. 2.6b)
+  std::unique_ptr<ShiftedPencil> pencil;
+
+  ShiftedPencil& shifted() {
+    if (!pencil) pencil = std::make_unique<ShiftedPencil>(stiffness, mass);
+    return *pencil;
+  }
+};
+
+// A slice (lower, upper] of a class with the inertia counts at both ends (eq. 2.6d).
+struct Slice {
+  double lower = 0.0, upper = 0.0;
+  Index count_lower = 0, count_upper = 0;
+  Index count() const { return count_upper - count_lower; }
+};
+
+// Until every rank of the communicator has come here, without OpenMPI's busy polling of a blocking call:
+// a waiting rank would take the core of a rank still factorising (2 ranks on this 2-core machine).
+void wait_for_all(MPI_Comm communicator) {
+  MPI_Request request;
+  MPI_Ibarrier(communicator, &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+struct CountTask {
+  int symmetry_class = 0;
+  double lambda = 0.0;
+  int owner = 0;
+};
+
+// The inertia count of every task by its owner rank, then known on every rank (eq. 2.6b).
+std::vector<Index> count_in_parallel(std::vector<SymmetryClass>& classes, const std::vector<CountTask>& tasks,
+                                     MPI_Comm communicator, int rank) {
+  std::vector<std::int64_t> counts(tasks.size(), 0);
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    if (tasks[t].owner != rank) continue;
+    ShiftedPencil& pencil = classes[tasks[t].symmetry_class].shifted();
+    pencil.factorize(tasks[t].lambda);
+    counts[t] = pencil.negative_pivots();
+  }
+  wait_for_all(communicator);
+  MPI_Allreduce(MPI_IN_PLACE, counts.data(), static_cast<int>(counts.size()), MPI_INT64_T, MPI_SUM,
+                communicator);
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    classes[tasks[t].symmetry_class].counts[tasks[t].lambda] = counts[t];
+  }
+  return {counts.begin(), counts.end()};
+}
+
+// The class each rank prefers (eq. 2.6m): ranks 0 … C−1 the classes in turn (they counted them), every
+// further rank the class with the most modes per rank so far.
+std::vector<int> plan_ranks(const std::vector<Index>& modes, int size) {
+  const int classes = static_cast<int>(modes.size());
+  std::vector<int> plan(size), ranks(classes, 0);
+  for (int r = 0; r < size; ++r) {
+    int c = r % classes;
+    if (r >= classes) {
+      for (int other = 0; other < classes; ++other) {
+        if (modes[other] * ranks[c] > modes[c] * ranks[other]) c = other;
+      }
+    }
+    plan[r] = c;
+    ++ranks[c];
+  }
+  return plan;
+}
+
+// The ranks that count at the boundaries of class c: those preferring it, or the one that counted its limit.
+std::vector<int> counters_of(int c, const std::vector<int>& plan) {
+  std::vector<int> ranks;
+  for (int r = 0; r < static_cast<int>(plan.size()); ++r) {
+    if (plan[r] == c) ranks.push_back(r);
+  }
+  if (ranks.empty()) ranks.push_back(c % static_cast<int>(plan.size()));
+  return ranks;
+}
+
+// λ with ν(λ) ≈ target inside (lower, upper] from the counts known (eq. 2.6k): log ν linear in log λ between
+// the known counts around it, ν ∝ λ^(1/2) below the lowest positive one (a waveguide's branches).
+double boundary_guess(const std::map<double, Index>& counts, double target, const Slice& slice) {
+  std::pair<double, double> below{slice.lower, static_cast<double>(slice.count_lower)},
+      above{slice.upper, static_cast<double>(slice.count_upper)};
+  for (const auto& [lambda, count] : counts) {
+    if (!(lambda > slice.lower && lambda < slice.upper)) continue;
+    if (count < target) below = {lambda, static_cast<double>(count)};
+    if (count > target && lambda < above.first) above = {lambda, static_cast<double>(count)};
+  }
+  double guess = 0.0;
+  if (below.second > 0.0 && below.first > 0.0) {
+    const double power = std::log(above.second / below.second) / std::log(above.first / below.first);
+    guess = below.first * std::pow(target / below.second, 1.0 / power);
+  } else {
+    guess = above.first * std::pow(target / above.second, 2.0);
+  }
+  // Inside the bracket whatever the round-off of the interpolation.
+  if (!(guess > below.first && guess < above.first)) guess = 0.5 * (below.first + above.first);
+  return guess;
+}
+
+// The slices of every class (eqs. 2.6k–2.6l): from (σ₀, λ*] boundaries at the counts k n_c / K_c,
+// K_c = max(1, round(n_c / nev)), placed from the counts known and counted by the class's ranks at the same
+// time; a slice above 3/2 nev split again (at most five rounds), one below nev/2 merged with its smaller
+// neighbour when the two hold at most 3/2 nev.
+std::vector<std::vector<Slice>> place_slices(std::vector<SymmetryClass>& classes, double lambda_limit,
+                                             const std::vector<Index>& counted, const std::vector<int>& plan,
+                                             Index nev, MPI_Comm communicator, int rank) {
+  const int class_count = static_cast<int>(classes.size());
+  std::vector<std::map<double, Index>> boundaries(class_count);
+  std::vector<CountTask> tasks;
+  std::vector<std::size_t> next_counter(class_count, 0);
+  auto owner = [&](int c) {
+    const std::vector<int> ranks = counters_of(c, plan);
+    return ranks[next_counter[c]++ % ranks.size()];
+  };
+  // σ₀ < 0 below every eigenvalue (eq. 2.6e), counted with the first boundaries.
+  std::vector<double> first_shift(class_count);
+  for (int c = 0; c < class_count; ++c) {
+    first_shift[c] = -1e-8 * classes[c].lambda_scale;
+    boundaries[c] = {{first_shift[c], 0}, {lambda_limit, counted[c]}};
+    tasks.push_back({c, first_shift[c], owner(c)});
+  }
+  const double largest = 1.5 * static_cast<double>(nev), smallest = 0.5 * static_cast<double>(nev);
+  for (int round = 0; round < 6; ++round) {
+    for (int c = 0; c < class_count; ++c) {
+      for (auto b = boundaries[c].begin(); std::next(b) != boundaries[c].end(); ++b) {
+        const Slice slice{b->first, std::next(b)->first, b->second, std::next(b)->second};
+        if (!(static_cast<double>(slice.count()) > largest)) continue;
+        const Index parts =
+            std::max<Index>(2, std::lround(static_cast<double>(slice.count()) / static_cast<double>(nev)));
+        for (Index j = 1; j < parts; ++j) {
+          const double target = static_cast<double>(slice.count_lower) +
+                                static_cast<double>(j * slice.count()) / static_cast<double>(parts);
+          tasks.push_back({c, boundary_guess(classes[c].counts, target, slice), owner(c)});
+        }
+      }
+    }
+    if (tasks.empty()) break;
+    const std::vector<Index> found = count_in_parallel(classes, tasks, communicator, rank);
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+      const int c = tasks[t].symmetry_class;
+      if (tasks[t].lambda == first_shift[c]) {
+        if (found[t] != 0) {
+          throw NumericalError(log::cat("slicing eigensolver: ", found[t], " eigenvalues below ",
+                                        first_shift[c],
+                                        " (the stiffness matrix is not positive semi-definite)"));
+        }
+        continue;
+      }
+      boundaries[c][tasks[t].lambda] = found[t];
+    }
+    tasks.clear();
+  }
+  std::vector<std::vector<Slice>> slices(class_count);
+  for (int c = 0; c < class_count; ++c) {
+    std::vector<Slice>& list = slices[c];
+    for (auto b = boundaries[c].begin(); std::next(b) != boundaries[c].end(); ++b) {
+      const Slice slice{b->first, std::next(b)->first, b->second, std::next(b)->second};
+      if (slice.count() > 0 || list.empty()) {
+        list.push_back(slice);
+      } else {
+        list.back().upper = slice.upper;  // no mode in it: part of the slice below
+      }
+    }
+    for (std::size_t k = 0; k < list.size() && list.size() > 1;) {
+      const bool thin = static_cast<double>(list[k].count()) < smallest;
+      const std::size_t neighbour = k == 0 ? 1
+                                    : k + 1 == list.size() || list[k - 1].count() <= list[k + 1].count()
+                                        ? k - 1
+                                        : k + 1;
+      const std::size_t first = std::min(k, neighbour);
+      if (!thin || static_cast<double>(list[k].count() + list[neighbour].count()) > largest) {
+        ++k;
+        continue;
+      }
+      list[first].upper = list[first + 1].upper, list[first].count_upper = list[first + 1].count_upper;
+      list.erase(list.begin() + static_cast<std::ptrdiff_t>(first) + 1);
+      k = first;
+    }
+    Index largest_slice = 0;
+    for (const Slice& slice : list) largest_slice = std::max(largest_slice, slice.count());
+    log::info("mpi: ", classes[c].name, " class, ", counted[c], " modes in ", list.size(),
+              " slices (at most ", largest_slice, " modes)");
+  }
+  return slices;
+}
+
+// The next slice of each class: a counter per class in a window on rank 0, taken by MPI_Fetch_and_op, so
+// that a rank whose own class is handed out takes the other class's slices as soon as it is free.
+class SliceCounters {
+ public:
+  SliceCounters(int classes, MPI_Comm communicator) {
+    int rank = 0;
+    MPI_Comm_rank(communicator, &rank);
+    const MPI_Aint bytes = rank == 0 ? static_cast<MPI_Aint>(classes * sizeof(std::int64_t)) : 0;
+    MPI_Win_allocate(bytes, sizeof(std::int64_t), MPI_INFO_NULL, communicator, &counters_, &window_);
+    if (rank == 0) {
+      MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, window_);
+      std::fill_n(counters_, classes, 0);
+      MPI_Win_unlock(0, window_);
+    }
+    MPI_Barrier(communicator);
+  }
+  ~SliceCounters() { MPI_Win_free(&window_); }
+  SliceCounters(const SliceCounters&) = delete;
+  SliceCounters& operator=(const SliceCounters&) = delete;
+
+  // The index of the next slice of class c to solve (past the end: all handed out).
+  Index take(int c) {
+    const std::int64_t one = 1;
+    std::int64_t taken = 0;
+    MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, window_);
+    MPI_Fetch_and_op(&one, &taken, MPI_INT64_T, 0, c, MPI_SUM, window_);
+    MPI_Win_unlock(0, window_);
+    return taken;
+  }
+
+ private:
+  std::int64_t* counters_ = nullptr;
+  MPI_Win window_ = MPI_WIN_NULL;
+};
+
+struct SolvedSlice {
+  int symmetry_class = 0;
+  Index index = 0;
+  Pairs modes;
+};
+
+void send_doubles(const double* data, Index size, int destination, MPI_Comm communicator) {
+  for (Index offset = 0; offset < size; offset += kMessageDoubles) {
+    MPI_Send(data + offset, static_cast<int>(std::min(kMessageDoubles, size - offset)), MPI_DOUBLE,
+             destination, 0, communicator);
+  }
+}
+void receive_doubles(double* data, Index size, int source, MPI_Comm communicator) {
+  for (Index offset = 0; offset < size; offset += kMessageDoubles) {
+    MPI_Recv(data + offset, static_cast<int>(std::min(kMessageDoubles, size - offset)), MPI_DOUBLE, source, 0,
+             communicator, MPI_STATUS_IGNORE);
+  }
+}
+
+// Every rank's slices on rank 0, by class and index.
+std::vector<std::vector<Pairs>> gather_slices(std::vector<SolvedSlice>& solved,
+                                              const std::vector<std::vector<Slice>>& slices,
+                                              MPI_Comm communicator, int rank, int size) {
+  std::int64_t local = static_cast<std::int64_t>(solved.size());
+  std::vector<std::int64_t> per_rank(size);
+  MPI_Gather(&local, 1, MPI_INT64_T, per_rank.data(), 1, MPI_INT64_T, 0, communicator);
+  if (rank != 0) {
+    for (SolvedSlice& s : solved) {
+      const std::int64_t header[4] = {s.symmetry_class, s.index, s.modes.vectors.rows(),
+                                      s.modes.lambda.size()};
+      MPI_Send(header, 4, MPI_INT64_T, 0, 0, communicator);
+      send_doubles(s.modes.lambda.data(), s.modes.lambda.size(), 0, communicator);
+      send_doubles(s.modes.vectors.data(), s.modes.vectors.size(), 0, communicator);
+      s.modes = Pairs{};
+    }
+    return {};
+  }
+  std::vector<std::vector<Pairs>> all(slices.size());
+  for (std::size_t c = 0; c < slices.size(); ++c) all[c].resize(slices[c].size());
+  for (SolvedSlice& s : solved) all[s.symmetry_class][s.index] = std::move(s.modes);
+  for (int source = 1; source < size; ++source) {
+    for (std::int64_t i = 0; i < per_rank[source]; ++i) {
+      std::int64_t header[4];
+      MPI_Recv(header, 4, MPI_INT64_T, source, 0, communicator, MPI_STATUS_IGNORE);
+      Pairs& modes = all[header[0]][header[1]];
+      modes = {Eigen::VectorXd(header[3]), Eigen::MatrixXd(header[2], header[3])};
+      receive_doubles(modes.lambda.data(), modes.lambda.size(), source, communicator);
+      receive_doubles(modes.vectors.data(), modes.vectors.size(), source, communicator);
+    }
+  }
+  return all;
+}
+
+// A class's modes on rank 0, ascending and M-orthonormal (eq. 2.6f); two slices whose neighbours across
+// their boundary are one cluster solved again as one (eq. 2.6n).
+EigenPairs class_modes(SymmetryClass& symmetry_class, std::vector<Slice> slices, std::vector<Pairs> parts,
+                       const SlicingOptions& options) {
+  for (std::size_t k = 1; k < parts.size();) {
+    const Eigen::VectorXd &below = parts[k - 1].lambda, &above = parts[k].lambda;
+    if (below.size() == 0 || above.size() == 0 ||
+        !(above(0) - below(below.size() - 1) <= kBoundaryGap * std::abs(above(0)))) {
+      ++k;
+      continue;
+    }
+    log::info("mpi: ", symmetry_class.name, " class, modes at ", hz(below(below.size() - 1)), " and ",
+              hz(above(0)), " Hz on either side of a slice boundary: the two slices solved again as one");
+    Slice& joined = slices[k - 1];
+    joined.upper = slices[k].upper, joined.count_upper = slices[k].count_upper;
+    parts[k - 1] =
+        slice_modes(symmetry_class.shifted(), symmetry_class.mass, joined.lower, joined.count_lower,
+                    joined.upper, joined.count_upper, symmetry_class.lambda_scale, options);
+    parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(k));
+    slices.erase(slices.begin() + static_cast<std::ptrdiff_t>(k));
+  }
+  Index total = 0;
+  for (const Pairs& part : parts) total += part.lambda.size();
+  Pairs all{Eigen::VectorXd(total), Eigen::MatrixXd(symmetry_class.mass.rows(), total)};
+  Index offset = 0;
+  for (Pairs& part : parts) {
+    all.lambda.segment(offset, part.lambda.size()) = part.lambda;
+    all.vectors.middleCols(offset, part.lambda.size()) = part.vectors;
+    offset += part.lambda.size();
+    part = Pairs{};  // one copy of the modes at a time
+  }
+  m_orthonormalise_ascending(symmetry_class.mass, all.vectors);
+  return {all.lambda.cwiseMax(0.0).cwiseSqrt(), std::move(all.vectors)};
+}
+
+}  // namespace
+
+Session::Session(int& argc, char**& argv) {
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node);
+  int ranks_on_node = 1;
+  MPI_Comm_size(node, &ranks_on_node);
+  MPI_Comm_free(&node);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = std::max(1, cores / ranks_on_node);
+  openblas_set_num_threads(std::min(threads, openblas_get_num_threads()));
+  Eigen::setNbThreads(std::min(threads, Eigen::nbThreads()));
+}
+
+Session::~Session() {
+  MPI_Finalize();
+}
+
+void Session::abort(int status) const {
+  MPI_Abort(MPI_COMM_WORLD, status);
+  std::abort();  // not reached: MPI_Abort ends the job
+}
+
+MpiSlicingEigensolver::MpiSlicingEigensolver(SlicingOptions options, std::optional<MirrorMap> mirror,
+                                             MPI_Comm communicator)
+    : options_(options), mirror_(std::move(mirror)), communicator_(communicator) {
+  if (options_.modes_per_slice < 1) throw InputError("slicing eigensolver: modes per slice must be positive");
+  if (options_.block_size < 1) throw InputError("slicing eigensolver: the block size must be positive");
+}
+
+EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sparse& mass,
+                                               const ModeSelection& selection) const {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(communicator_, &rank);
+  MPI_Comm_size(communicator_, &size);
+  const Index n = stiffness.rows();
+  if (stiffness.cols() != n || mass.rows() != n || mass.cols() != n) {
+    throw InputError("slicing eigensolver: K and M must be square and of one size");
+  }
+  require_symmetric(stiffness, "slicing eigensolver", "stiffness");
+  require_symmetric(mass, "slicing eigensolver", "mass");
+  if (mirror_) require_mirror_invariant(stiffness, mass, *mirror_);
+  validate(selection, n - 1, n);
+  log::Stopwatch clock;
+
+  // 1. The class pencils (eqs. 2.6i–2.6j), or the whole model.
+  std::vector<SymmetryClass> classes;
+  auto add_class = [&](std::string class_name, Sparse basis, Sparse class_stiffness, Sparse class_mass) {
+    const double lambda_scale = one_norm(class_stiffness) / one_norm(class_mass);
+    classes.push_back({std::move(class_name),
+                       std::move(basis),
+                       std::move(class_stiffness),
+                       std::move(class_mass),
+                       lambda_scale,
+                       {},
+                       nullptr});
+  };
+  if (mirror_) {
+    for (const Parity parity : {Parity::even, Parity::odd}) {
+      add_class(name(parity), class_basis(*mirror_, parity), class_matrix(stiffness, *mirror_, parity),
+                class_matrix(mass, *mirror_, parity));
+    }
+  } else {
+    add_class("whole", Sparse(), stiffness, mass);
+  }
+  const int class_count = static_cast<int>(classes.size());
+
+  // 2. The frequency limit λ* and each class's count below it, class c counted on rank c mod N.
+  auto counts_below = [&](double lambda) {
+    std::vector<CountTask> tasks;
+    for (int c = 0; c < class_count; ++c) tasks.push_back({c, lambda, c % size});
+    const std::vector<Index> below = count_in_parallel(classes, tasks, communicator_, rank);
+    log::info("inertia: ", std::accumulate(below.begin(), below.end(), Index{0}), " eigenvalues below ",
+              hz(lambda), " Hz");
+    return below;
+  };
+  double lambda_limit = 0.0;
+  std::vector<Index> counted;
+  if (selection.count) {
+    std::tie(lambda_limit, counted) =
+        limit_for_count(counts_below, *selection.count, one_norm(stiffness) / one_norm(mass), n);
+  } else {
+    lambda_limit = std::pow(2.0 * std::numbers::pi * *selection.max_frequency_hz, 2);
+    counted = counts_below(lambda_limit);
+  }
+  const Index total = std::accumulate(counted.begin(), counted.end(), Index{0});
+  if (total == 0) throw InputError(log::cat("mode selection: no mode below ", hz(lambda_limit), " Hz"));
+  log::info("mpi: ", total, " modes below ", hz(lambda_limit), " Hz on ", size, " ranks (counted in ",
+            clock.lap(), " s)");
+
+  // 3. The rank plan and the slices, their boundaries counted before any mode is solved (eqs. 2.6k–2.6m).
+  const std::vector<int> plan = plan_ranks(counted, size);
+  const std::vector<std::vector<Slice>> slices =
+      place_slices(classes, lambda_limit, counted, plan, options_.modes_per_slice, communicator_, rank);
+  log::info("mpi: slice boundaries placed in ", clock.lap(), " s");
+
+  // 4. The slices: this rank's class first, then the others' that are left (eq. 2.6m).
+  std::vector<SolvedSlice> solved;
+  double busy = 0.0;
+  {
+    SliceCounters counters(class_count, communicator_);
+    for (int step = 0; step < class_count; ++step) {
+      const int c = (plan[rank] + step) % class_count;
+      for (Index k; (k = counters.take(c)) < static_cast<Index>(slices[c].size());) {
+        for (int other = 0; other < class_count; ++other) {
+          if (other != c) classes[other].pencil.reset();  // its slices are all handed out
+        }
+        log::Stopwatch slice_clock;
+        const Slice& slice = slices[c][k];
+        ShiftedPencil& pencil = classes[c].shifted();
+        const long long solves = pencil.solves();
+        solved.push_back({c, k,
+                          slice_modes(pencil, classes[c].mass, slice.lower, slice.count_lower, slice.upper,
+                                      slice.count_upper, classes[c].lambda_scale, options_)});
+        const double seconds = slice_clock.lap();
+        busy += seconds;
+        log::info("mpi: rank ", rank, ", ", classes[c].name, " slice ", k + 1, " of ", slices[c].size(), " [",
+                  hz(slice.lower), ", ", hz(slice.upper), "] Hz: ", slice.count(), " modes, ",
+                  pencil.solves() - solves, " solves, ", seconds, " s");
+      }
+    }
+    wait_for_all(communicator_);  // before the window's collective MPI_Win_free
+  }
+  log::info("mpi: rank ", rank, " solved ", solved.size(), " slices in ", busy, " s, done at ", clock.lap(),
+            " s");
+
+  // 5. The modes on rank 0, ascending within each class (eq. 2.6f), then merged (eq. 2.6i).
+  std::vector<std::vector<Pairs>> parts = gather_slices(solved, slices, communicator_, rank, size);
+  if (rank != 0) return {Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)};
+  std::vector<EigenPairs> found;
+  for (int c = 0; c < class_count; ++c) {
+    found.push_back(class_modes(classes[c], slices[c], std::move(parts[c]), options_));
+    if (found.back().omega.size() != counted[c]) {
+      throw NumericalError(log::cat("mpi: ", found.back().omega.size(), " ", classes[c].name,
+                                    " modes found below ", hz(lambda_limit), " Hz, the inertia count is ",
+                                    counted[c]));
+    }
+  }
+  const Index m = selection.count.value_or(total);
+  EigenPairs modes;
+  if (class_count == 2) {
+    modes =
+        merge_class_modes({std::move(found[0]), std::move(found[1])}, classes[0].basis, classes[1].basis, m);
+  } else {
+    modes = {found[0].omega.head(m), found[0].shapes.leftCols(m)};
+  }
+  log::info("mpi: modes gathered and merged in ", clock.lap(), " s");
+  return modes;
+}
+
+}  // namespace railmodal::modal::mpi

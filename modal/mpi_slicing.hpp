@@ -1,0 +1,56 @@
+// The modal stage on MPI (docs/formulation.md §2.6, eqs. 2.6k–2.6n; docs/usage.md, "railmodal-eigs on MPI"):
+// the symmetry classes of a mirror-symmetric rail (eq. 2.6i) and the slices of each class's spectrum over the
+// ranks of `mpirun -np N build/bin/mpi/railmodal-eigs`. The slice boundaries are placed by inertia counts
+// before any mode is solved (every boundary's count proves its slice complete, eq. 2.6d), each rank prefers
+// the slices of one class (ranks per class by the classes' mode counts) and takes the remaining slices of
+// the other class when its own are handed out (a shared counter per class on rank 0). Each rank factorises
+// its shifts with MUMPS on MPI_COMM_SELF; the modes are merged in ascending ω on rank 0.
+#pragma once
+
+#include <mpi.h>
+
+#include <optional>
+
+#include "modal/eigensolver.hpp"
+#include "modal/mirror_symmetry.hpp"
+#include "modal/slicing_eigensolver.hpp"
+
+namespace railmodal::modal::mpi {
+
+// MPI for a tool's main(): MPI_Init_thread, and OpenBLAS and Eigen on the cores of the node shared by its
+// ranks (MUMPS's fronts and the Lanczos's GEMMs on max(1, cores / ranks on the node) threads each).
+class Session {
+ public:
+  Session(int& argc, char**& argv);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool root() const { return rank_ == 0; }
+  // The tool's failure ends the job: MPI_Abort with its exit status (after the tool logged the error), so
+  // that no rank waits on it and no artifact is written.
+  [[noreturn]] void abort(int status) const;
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+// The lowest modes over the ranks of `communicator`: every rank calls lowest_modes with the same pencil
+// and selection; rank 0 returns the modes (the same as SlicingEigensolver's, by class through
+// MirrorSplitEigensolver's when `mirror` is given), the other ranks an empty set.
+class MpiSlicingEigensolver final : public SymmetricEigensolver {
+ public:
+  MpiSlicingEigensolver(SlicingOptions options, std::optional<MirrorMap> mirror, MPI_Comm communicator);
+  EigenPairs lowest_modes(const Eigen::SparseMatrix<double>& stiffness,
+                          const Eigen::SparseMatrix<double>& mass,
+                          const ModeSelection& selection) const override;
+
+ private:
+  SlicingOptions options_;
+  std::optional<MirrorMap> mirror_;
+  MPI_Comm communicator_;
+};
+
+}  // namespace railmodal::modal::mpi
