@@ -1,6 +1,7 @@
 #include "modal/mpi_slicing.hpp"
 
 #include <cblas.h>
+#include <sys/resource.h>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <memory>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -76,6 +78,16 @@ void wait_for_all(MPI_Comm communicator) {
     if (done) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+}
+
+// User and system time of this process: against the wall time, what a loaded machine took from it.
+double processor_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
 struct CountTask {
@@ -153,63 +165,74 @@ double boundary_guess(const std::map<double, Index>& counts, double target, cons
   return guess;
 }
 
-// The slices of every class (eqs. 2.6k–2.6l): from (σ₀, λ*] boundaries at the counts k n_c / K_c,
-// K_c = max(1, round(n_c / nev)), placed from the counts known and counted by the class's ranks at the same
-// time; a slice above 3/2 nev split again (at most five rounds), one below nev/2 merged with its smaller
-// neighbour when the two hold at most 3/2 nev.
+// The slices of every class (eqs. 2.6k–2.6l): in (σ₀, λ*] boundaries b_k aimed at the counts
+// t_k = k n_c / K_c, K_c = max(1, round(n_c / nev)), each guessed from the counts known (so a miss is a
+// secant step of the next guess) and counted by the class's ranks at the same time, until |ν(b_k) − t_k| ≤
+// nev/4 (at most five rounds); then the counted λ nearest each target in count, and a slice below nev/2
+// merged with its smaller neighbour when the two hold at most 3/2 nev.
 std::vector<std::vector<Slice>> place_slices(std::vector<SymmetryClass>& classes, double lambda_limit,
                                              const std::vector<Index>& counted, const std::vector<int>& plan,
                                              Index nev, MPI_Comm communicator, int rank) {
   const int class_count = static_cast<int>(classes.size());
-  std::vector<std::map<double, Index>> boundaries(class_count);
+  const double tolerance = 0.25 * static_cast<double>(nev);
+  std::vector<std::vector<double>> targets(class_count);
+  std::vector<Slice> whole(class_count);
   std::vector<CountTask> tasks;
   std::vector<std::size_t> next_counter(class_count, 0);
   auto owner = [&](int c) {
     const std::vector<int> ranks = counters_of(c, plan);
     return ranks[next_counter[c]++ % ranks.size()];
   };
-  // σ₀ < 0 below every eigenvalue (eq. 2.6e), counted with the first boundaries.
-  std::vector<double> first_shift(class_count);
   for (int c = 0; c < class_count; ++c) {
-    first_shift[c] = -1e-8 * classes[c].lambda_scale;
-    boundaries[c] = {{first_shift[c], 0}, {lambda_limit, counted[c]}};
-    tasks.push_back({c, first_shift[c], owner(c)});
+    // σ₀ < 0 below every eigenvalue (eq. 2.6e), counted with the first boundaries.
+    whole[c] = {-1e-8 * classes[c].lambda_scale, lambda_limit, 0, counted[c]};
+    tasks.push_back({c, whole[c].lower, owner(c)});
+    const Index parts =
+        std::max<Index>(1, std::lround(static_cast<double>(counted[c]) / static_cast<double>(nev)));
+    for (Index k = 1; k < parts; ++k) {
+      targets[c].push_back(static_cast<double>(k * counted[c]) / static_cast<double>(parts));
+    }
   }
-  const double largest = 1.5 * static_cast<double>(nev), smallest = 0.5 * static_cast<double>(nev);
+  // The counted λ in (σ₀, λ*) whose count is nearest the target.
+  auto nearest_counted = [&](int c, double target) {
+    std::optional<std::pair<double, Index>> best;
+    for (const auto& [lambda, count] : classes[c].counts) {
+      if (!(lambda > whole[c].lower && lambda < whole[c].upper)) continue;
+      if (!best || std::abs(static_cast<double>(count) - target) <
+                       std::abs(static_cast<double>(best->second) - target)) {
+        best = {lambda, count};
+      }
+    }
+    return best;
+  };
   for (int round = 0; round < 6; ++round) {
     for (int c = 0; c < class_count; ++c) {
-      for (auto b = boundaries[c].begin(); std::next(b) != boundaries[c].end(); ++b) {
-        const Slice slice{b->first, std::next(b)->first, b->second, std::next(b)->second};
-        if (!(static_cast<double>(slice.count()) > largest)) continue;
-        const Index parts =
-            std::max<Index>(2, std::lround(static_cast<double>(slice.count()) / static_cast<double>(nev)));
-        for (Index j = 1; j < parts; ++j) {
-          const double target = static_cast<double>(slice.count_lower) +
-                                static_cast<double>(j * slice.count()) / static_cast<double>(parts);
-          tasks.push_back({c, boundary_guess(classes[c].counts, target, slice), owner(c)});
-        }
+      for (const double target : targets[c]) {
+        const auto best = nearest_counted(c, target);
+        if (round > 0 && best && std::abs(static_cast<double>(best->second) - target) <= tolerance) continue;
+        tasks.push_back({c, boundary_guess(classes[c].counts, target, whole[c]), owner(c)});
       }
     }
     if (tasks.empty()) break;
     const std::vector<Index> found = count_in_parallel(classes, tasks, communicator, rank);
     for (std::size_t t = 0; t < tasks.size(); ++t) {
       const int c = tasks[t].symmetry_class;
-      if (tasks[t].lambda == first_shift[c]) {
-        if (found[t] != 0) {
-          throw NumericalError(log::cat("slicing eigensolver: ", found[t], " eigenvalues below ",
-                                        first_shift[c],
-                                        " (the stiffness matrix is not positive semi-definite)"));
-        }
-        continue;
+      if (tasks[t].lambda == whole[c].lower && found[t] != 0) {
+        throw NumericalError(log::cat("slicing eigensolver: ", found[t], " eigenvalues below ",
+                                      whole[c].lower,
+                                      " (the stiffness matrix is not positive semi-definite)"));
       }
-      boundaries[c][tasks[t].lambda] = found[t];
     }
     tasks.clear();
   }
   std::vector<std::vector<Slice>> slices(class_count);
   for (int c = 0; c < class_count; ++c) {
+    std::map<double, Index> boundaries{{whole[c].lower, 0}, {whole[c].upper, counted[c]}};
+    for (const double target : targets[c]) {
+      if (const auto best = nearest_counted(c, target)) boundaries.insert(*best);
+    }
     std::vector<Slice>& list = slices[c];
-    for (auto b = boundaries[c].begin(); std::next(b) != boundaries[c].end(); ++b) {
+    for (auto b = boundaries.begin(); std::next(b) != boundaries.end(); ++b) {
       const Slice slice{b->first, std::next(b)->first, b->second, std::next(b)->second};
       if (slice.count() > 0 || list.empty()) {
         list.push_back(slice);
@@ -217,6 +240,7 @@ std::vector<std::vector<Slice>> place_slices(std::vector<SymmetryClass>& classes
         list.back().upper = slice.upper;  // no mode in it: part of the slice below
       }
     }
+    const double smallest = 0.5 * static_cast<double>(nev), largest = 1.5 * static_cast<double>(nev);
     for (std::size_t k = 0; k < list.size() && list.size() > 1;) {
       const bool thin = static_cast<double>(list[k].count()) < smallest;
       const std::size_t neighbour = k == 0 ? 1
@@ -491,7 +515,7 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
     wait_for_all(communicator_);  // before the window's collective MPI_Win_free
   }
   log::info("mpi: rank ", rank, " solved ", solved.size(), " slices in ", busy, " s, done at ", clock.lap(),
-            " s");
+            " s (", processor_seconds(), " s of processor time since the start)");
 
   // 5. The modes on rank 0, ascending within each class (eq. 2.6f), then merged (eq. 2.6i).
   std::vector<std::vector<Pairs>> parts = gather_slices(solved, slices, communicator_, rank, size);
