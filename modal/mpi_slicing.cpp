@@ -487,14 +487,18 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
       place_slices(classes, lambda_limit, counted, plan, options_.modes_per_slice, communicator_, rank);
   log::info("mpi: slice boundaries placed in ", clock.lap(), " s");
 
-  // 4. The slices: this rank's class first, then the others' that are left (eq. 2.6m).
+  // 4. The slices: this rank's class first, then the others' that are left (eq. 2.6m); each class's from the
+  //    top down, the longest first (solves per mode grow up the spectrum: quick rail 4.0 in the lowest
+  //    slices, 7.7-11 in the highest), so that the last slices handed out are the short ones.
   std::vector<SolvedSlice> solved;
   double busy = 0.0;
   {
     SliceCounters counters(class_count, communicator_);
     for (int step = 0; step < class_count; ++step) {
       const int c = (plan[rank] + step) % class_count;
-      for (Index k; (k = counters.take(c)) < static_cast<Index>(slices[c].size());) {
+      const Index slice_count = static_cast<Index>(slices[c].size());
+      for (Index taken; (taken = counters.take(c)) < slice_count;) {
+        const Index k = slice_count - 1 - taken;
         for (int other = 0; other < class_count; ++other) {
           if (other != c) classes[other].pencil.reset();  // its slices are all handed out
         }

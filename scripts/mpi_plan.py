@@ -6,7 +6,7 @@ seconds ("mpi: rank r, odd slice k of K [a, b] Hz: m modes, s solves, t s"), the
 times of the limit's counts, the boundaries, the solve phase and the merge. For each rank count N it assigns
 the ranks to the classes as the tool does (docs/formulation.md eq. 2.6m: ranks 0..C-1 class r, each further
 rank the class with the most modes per rank), hands out the same slices with the same measured times (each
-rank its class's next slice, then the other class's), and prints which rank solves which slice and the
+rank its class's next slice from the top down, then the other class's), and prints which rank solves which slice and the
 predicted critical path: limit counts + boundaries (one factorisation per boundary and round, over the class's
 ranks) + the last rank's end + the merge. For the run's own rank count the measured solve phase is printed
 next to the prediction (the check of the model). The same slices: more ranks than slices only shorten the path
@@ -78,7 +78,7 @@ def simulate(names, times, plan):
         now, r = heapq.heappop(free)
         for c in order[r]:
             if next_slice[c] < len(times[c]):
-                k = next_slice[c]
+                k = len(times[c]) - 1 - next_slice[c]  # from the top down, as the tool
                 next_slice[c] += 1
                 assigned[r].append(f"{names[c]} {k + 1}")
                 end[r] = now + times[c][k]
