@@ -401,12 +401,19 @@ Session::Session(int& argc, char**& argv) {
   MPI_Comm_free(&node);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = std::max(1, cores / ranks_on_node);
-  openblas_set_num_threads(std::min(threads, openblas_get_num_threads()));
-  Eigen::setNbThreads(std::min(threads, Eigen::nbThreads()));
+  blas_threads_ = openblas_get_num_threads(), eigen_threads_ = Eigen::nbThreads();
+  openblas_set_num_threads(std::min(threads, blas_threads_));
+  Eigen::setNbThreads(std::min(threads, eigen_threads_));
 }
 
 Session::~Session() {
+  wait_for_all(MPI_COMM_WORLD);
   MPI_Finalize();
+}
+
+void Session::use_node_cores() const {
+  openblas_set_num_threads(blas_threads_);
+  Eigen::setNbThreads(eigen_threads_);
 }
 
 void Session::abort(int status) const {
@@ -415,8 +422,8 @@ void Session::abort(int status) const {
 }
 
 MpiSlicingEigensolver::MpiSlicingEigensolver(SlicingOptions options, std::optional<MirrorMap> mirror,
-                                             MPI_Comm communicator)
-    : options_(options), mirror_(std::move(mirror)), communicator_(communicator) {
+                                             const Session& session)
+    : options_(options), mirror_(std::move(mirror)), session_(session) {
   if (options_.modes_per_slice < 1) throw InputError("slicing eigensolver: modes per slice must be positive");
   if (options_.block_size < 1) throw InputError("slicing eigensolver: the block size must be positive");
 }
@@ -524,6 +531,7 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
   // 5. The modes on rank 0, ascending within each class (eq. 2.6f), then merged (eq. 2.6i).
   std::vector<std::vector<Pairs>> parts = gather_slices(solved, slices, communicator_, rank, size);
   if (rank != 0) return {Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)};
+  session_.use_node_cores();  // the other ranks are done
   std::vector<EigenPairs> found;
   for (int c = 0; c < class_count; ++c) {
     found.push_back(class_modes(classes[c], slices[c], std::move(parts[c]), options_));

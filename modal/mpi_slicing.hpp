@@ -18,7 +18,8 @@
 namespace railmodal::modal::mpi {
 
 // MPI for a tool's main(): MPI_Init_thread, and OpenBLAS and Eigen on the cores of the node shared by its
-// ranks (MUMPS's fronts and the Lanczos's GEMMs on max(1, cores / ranks on the node) threads each).
+// ranks (MUMPS's fronts and the Lanczos's GEMMs on max(1, cores / ranks on the node) threads each); at the
+// end a barrier that waits without polling (a rank done early leaves its core to rank 0), then MPI_Finalize.
 class Session {
  public:
   Session(int& argc, char**& argv);
@@ -32,17 +33,21 @@ class Session {
   // The tool's failure ends the job: MPI_Abort with its exit status (after the tool logged the error), so
   // that no rank waits on it and no artifact is written.
   [[noreturn]] void abort(int status) const;
+  // OpenBLAS and Eigen back on the threads they had before the ranks shared the node: rank 0 alone works on
+  // once the slices are gathered (merge, checks, projection, write), the others wait without polling.
+  void use_node_cores() const;
 
  private:
   int rank_ = 0, size_ = 1;
+  int blas_threads_ = 1, eigen_threads_ = 1;  // before the ranks shared the node
 };
 
-// The lowest modes over the ranks of `communicator`: every rank calls lowest_modes with the same pencil
+// The lowest modes over the ranks of MPI_COMM_WORLD: every rank calls lowest_modes with the same pencil
 // and selection; rank 0 returns the modes (the same as SlicingEigensolver's, by class through
 // MirrorSplitEigensolver's when `mirror` is given), the other ranks an empty set.
 class MpiSlicingEigensolver final : public SymmetricEigensolver {
  public:
-  MpiSlicingEigensolver(SlicingOptions options, std::optional<MirrorMap> mirror, MPI_Comm communicator);
+  MpiSlicingEigensolver(SlicingOptions options, std::optional<MirrorMap> mirror, const Session& session);
   EigenPairs lowest_modes(const Eigen::SparseMatrix<double>& stiffness,
                           const Eigen::SparseMatrix<double>& mass,
                           const ModeSelection& selection) const override;
@@ -50,7 +55,8 @@ class MpiSlicingEigensolver final : public SymmetricEigensolver {
  private:
   SlicingOptions options_;
   std::optional<MirrorMap> mirror_;
-  MPI_Comm communicator_;
+  const Session& session_;
+  MPI_Comm communicator_ = MPI_COMM_WORLD;
 };
 
 }  // namespace railmodal::modal::mpi

@@ -147,11 +147,14 @@ int main(int argc, char** argv) {
     // On MPI the slices and classes over the ranks (no fork); a dense solve on rank 0 alone.
     if (uses_slicing(solver_name, fe.dof_count())) {
       split = std::make_unique<railmodal::modal::mpi::MpiSlicingEigensolver>(
-          slicing, symmetry == "auto" ? fe.mirror : std::nullopt, MPI_COMM_WORLD);
+          slicing, symmetry == "auto" ? fe.mirror : std::nullopt, mpi);
     } else if (!mpi.root()) {
       return;
-    } else if (symmetry == "auto" && fe.mirror) {
-      split = std::make_unique<railmodal::modal::MirrorSplitEigensolver>(*solver, *fe.mirror, false);
+    } else {
+      mpi.use_node_cores();  // the other ranks are done
+      if (symmetry == "auto" && fe.mirror) {
+        split = std::make_unique<railmodal::modal::MirrorSplitEigensolver>(*solver, *fe.mirror, false);
+      }
     }
 #else
     if (symmetry == "auto" && fe.mirror) {
