@@ -258,8 +258,10 @@ std::vector<std::vector<Slice>> place_slices(std::vector<SymmetryClass>& classes
     }
     Index largest_slice = 0;
     for (const Slice& slice : list) largest_slice = std::max(largest_slice, slice.count());
-    log::info("mpi: ", classes[c].name, " class, ", counted[c], " modes in ", list.size(),
-              " slices (at most ", largest_slice, " modes)");
+    if (rank == 0) {
+      log::info("mpi: ", classes[c].name, " class, ", counted[c], " modes in ", list.size(),
+                " slices (at most ", largest_slice, " modes)");
+    }
   }
   return slices;
 }
@@ -470,8 +472,15 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
     std::vector<CountTask> tasks;
     for (int c = 0; c < class_count; ++c) tasks.push_back({c, lambda, c % size});
     const std::vector<Index> below = count_in_parallel(classes, tasks, communicator_, rank);
-    log::info("inertia: ", std::accumulate(below.begin(), below.end(), Index{0}), " eigenvalues below ",
-              hz(lambda), " Hz");
+    if (rank == 0) {
+      std::string by_class;
+      for (int c = 0; c < class_count; ++c) {
+        by_class +=
+            log::cat(c == 0 ? " (" : ", ", below[c], " ", classes[c].name, c + 1 == class_count ? ")" : "");
+      }
+      log::info("inertia: ", std::accumulate(below.begin(), below.end(), Index{0}), " eigenvalues below ",
+                hz(lambda), " Hz", by_class);
+    }
     return below;
   };
   double lambda_limit = 0.0;
@@ -485,14 +494,18 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
   }
   const Index total = std::accumulate(counted.begin(), counted.end(), Index{0});
   if (total == 0) throw InputError(log::cat("mode selection: no mode below ", hz(lambda_limit), " Hz"));
-  log::info("mpi: ", total, " modes below ", hz(lambda_limit), " Hz on ", size, " ranks (counted in ",
-            clock.lap(), " s)");
+  const double counting_seconds = clock.lap();
+  if (rank == 0) {
+    log::info("mpi: ", total, " modes below ", hz(lambda_limit), " Hz on ", size, " ranks (counted in ",
+              counting_seconds, " s)");
+  }
 
   // 3. The rank plan and the slices, their boundaries counted before any mode is solved (eqs. 2.6k–2.6m).
   const std::vector<int> plan = plan_ranks(counted, size);
   const std::vector<std::vector<Slice>> slices =
       place_slices(classes, lambda_limit, counted, plan, options_.modes_per_slice, communicator_, rank);
-  log::info("mpi: slice boundaries placed in ", clock.lap(), " s");
+  const double placing_seconds = clock.lap();
+  if (rank == 0) log::info("mpi: slice boundaries placed in ", placing_seconds, " s");
 
   // 4. The slices: this rank's class first, then the others' that are left (eq. 2.6m); each class's from the
   //    top down, the longest first (solves per mode grow up the spectrum: quick rail 4.0 in the lowest
