@@ -280,9 +280,19 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   // blocks of the block Lanczos (measured: runs of 12 modes in five blocks left a 1896-DOF rail's modes at
   // up to 217 round-off floors of ρ, at least four blocks at 18; tests/modal/rail_modes_test.cpp).
   const Eigen::Index smallest_run = std::max(nev / 2, 4 * options_.block_size);
+  // The first run: nev modes, or all those wanted and a margin (a gap above the last one for the closing
+  // boundary) when they are at most 3/2 nev: a last slice of the few left over would cost two or three
+  // factorisations more (paper wheelset, 207 modes a class at 200 per slice: 183 + 24 modes, the second
+  // slice 58 and 101 s).
+  const std::optional<Eigen::Index> wanted_in_all = selection.count ? selection.count : count_stop;
+  const Eigen::Index first_run =
+      wanted_in_all && 2 * *wanted_in_all <= 3 * nev
+          ? std::min(n - 1, std::max(*wanted_in_all + std::max(options_.block_size, *wanted_in_all / 10),
+                                     4 * options_.block_size))
+          : nev;
   double lower = pencil.shift();
   Eigen::Index count_lower = 0;
-  Run run = run_at_shift(pencil, nev, nearest);
+  Run run = run_at_shift(pencil, first_run, nearest);
   // Zero-frequency modes (rigid-body, λ ≤ λ₀ = 1e-10 ‖K‖₁/‖M‖₁: eq. 2.7d) are the nearest to σ₀: their
   // θ = 1/|σ₀| dwarf the flexible modes' and the solves' forward error along them (~ε κ(K − σ₀M) θ_max)
   // holds the flexible Ritz vectors at ρ ~ 1e-8; and they take part of the run's nev. Once a run has found a
@@ -290,7 +300,7 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
   // found (K − σ₁M positive definite, the zero and the low flexible θ within a factor 2), with nev more
   // than the zero modes (eq. 2.6e).
   const double lambda_zero = kZeroEigenvalue * lambda_scale;
-  for (Eigen::Index first_nev = nev;;) {
+  for (Eigen::Index first_nev = first_run;;) {
     const Eigen::ArrayXd& found_lambda = run.modes.lambda.array();
     const Eigen::Index zeros = (found_lambda <= lambda_zero).count();
     if (zeros == 0) break;
@@ -299,8 +309,8 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
           (found_lambda > lambda_zero).select(found_lambda, lambda_scale).minCoeff();
       pencil.factorize(std::min(lower, -lowest_flexible));
       log::info("slicing: ", zeros, " zero-frequency modes; the first run repeated at ", pencil.shift(),
-                " rad^2/s^2 with nev = ", zeros + nev);
-      run = run_at_shift(pencil, zeros + nev, nearest);
+                " rad^2/s^2 with nev = ", zeros + first_run);
+      run = run_at_shift(pencil, zeros + first_run, nearest);
       break;
     }
     if (first_nev >= n - 1) break;

@@ -14,8 +14,10 @@ struct SlicingOptions {
   // The Lanczos of a run: ARPACK, one solve per step (eq. 2.6c), or blocks of `block_size` solves in
   // one pass over the factor (modal/block_lanczos.hpp, eq. 2.6g).
   enum class Lanczos { arpack, block };
-  // nev of a run: the modes per slice (Krylov basis 2 nev + 20, or 2 nev + 2 block_size).
-  Eigen::Index modes_per_slice = 100;
+  // nev of a run: the modes per slice (Krylov basis 2 nev + 20, or 2 nev + 2 block_size). 200: the paper
+  // rail's 2000 modes in 4 min 22 s against 5 min 25 s at 100 (fewer factorisations and solves per mode;
+  // 300: 4 min 00 s, but 3x as many modes above 100 round-off floors; docs/validation.md, "Session 13").
+  Eigen::Index modes_per_slice = 200;
   // Block: its sweep is 1.5-1.7x faster than ARPACK's on the paper rail, with relative residuals at the
   // same round-off floors (start block in the range of OP, purified Ritz vectors: docs/formulation.md
   // eqs. 2.6g-2.6h; docs/validation.md, "Eigensolver cost").

@@ -27,8 +27,9 @@ RAIL_BED_LATERAL_FRACTION := 0.8
 RAIL_MODAL_DAMPING := 0.005
 include $(ROOT)/pipelines/cases/vehicle.mk
 RAIL_SPEED := $(VEHICLE_SPEED)
-# Target modes per slice of the slicing eigensolver (docs/formulation.md §2.6).
-RAIL_SLICE_MODES := 100
+# Target modes per slice of the slicing eigensolver (docs/formulation.md §2.6; the tool's default, measured
+# in docs/validation.md, "Session 13").
+RAIL_SLICE_MODES := 200
 RAIL_FE_ARGS = --young $(RAIL_YOUNG) --poisson $(RAIL_POISSON) --density $(RAIL_DENSITY) \
                --bed-stiffness $(RAIL_BED_STIFFNESS) --bed-damping $(RAIL_BED_DAMPING) \
                --bed-longitudinal-fraction $(RAIL_BED_LONGITUDINAL_FRACTION) \
