@@ -118,19 +118,30 @@ Projection orthonormalise_by_columns(const Columns& v, const Columns& mv, const 
   return result;
 }
 
-// Y ← Y R⁻¹, M Y ← (M Y) R⁻¹ with RᵀR = YᵀMY (Cholesky–QR in the M inner product); none, Y unchanged,
-// when the columns scaled to unit norm are too near dependence (pivot below kMinPivot).
-std::optional<Matrix> cholesky_qr(Matrix& y, Matrix& my) {
-  Matrix gram = transposed_product(y, my);
-  gram = (0.5 * (gram + gram.transpose())).eval();
-  const Vector norms = gram.diagonal().cwiseMax(0.0).cwiseSqrt();
-  if (!(norms.minCoeff() > 0.0)) return std::nullopt;
-  const Vector inverse = norms.cwiseInverse();
-  const Eigen::LLT<Matrix> cholesky(inverse.asDiagonal() * gram * inverse.asDiagonal());
+// YᵀMY of a block scaled to a unit diagonal, and the scale: its columns' M-norms.
+struct UnitGram {
+  Matrix gram;
+  Vector norms;
+};
+
+UnitGram unit_gram(const Matrix& y, const Matrix& my) {
+  const Matrix gram = transposed_product(y, my);
+  UnitGram unit{0.5 * (gram + gram.transpose()), gram.diagonal().cwiseMax(0.0).cwiseSqrt()};
+  const Vector inverse = unit.norms.cwiseInverse();
+  unit.gram = inverse.asDiagonal() * unit.gram * inverse.asDiagonal();
+  return unit;
+}
+
+// Y ← Y R⁻¹, M Y ← (M Y) R⁻¹ with RᵀR = YᵀMY (Cholesky–QR in the M inner product, `unit` the block's
+// unit_gram); none, Y unchanged, when the columns scaled to unit norm are too near dependence (pivot below
+// kMinPivot).
+std::optional<Matrix> cholesky_qr(Matrix& y, Matrix& my, const UnitGram& unit) {
+  if (!(unit.norms.minCoeff() > 0.0)) return std::nullopt;
+  const Eigen::LLT<Matrix> cholesky(unit.gram);
   if (cholesky.info() != Eigen::Success || !(cholesky.matrixLLT().diagonal().minCoeff() > kMinPivot)) {
     return std::nullopt;
   }
-  const Matrix r = Matrix(cholesky.matrixU()) * norms.asDiagonal();
+  const Matrix r = Matrix(cholesky.matrixU()) * unit.norms.asDiagonal();
   blas::solve_upper_on_right(r, y);
   blas::solve_upper_on_right(r, my);
   return r;
@@ -145,12 +156,10 @@ Eigen::ArrayXd squared_m_norms(const Matrix& y, const Matrix& my) {
 // 1/√2 of each norm) by 1/√λ_min ≤ 4, and its own loss of orthogonality ε κ² stays below 16 ε (eq. 2.6g).
 constexpr double kSinglePassGram = 1.0 / 16.0;
 
-double smallest_unit_gram_eigenvalue(const Matrix& y, const Matrix& my) {
-  Matrix gram = transposed_product(y, my);
-  const Vector inverse = gram.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseInverse();
-  gram = inverse.asDiagonal() * (0.5 * (gram + gram.transpose())) * inverse.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Matrix> eigen(gram, Eigen::EigenvaluesOnly);
-  return eigen.info() == Eigen::Success ? eigen.eigenvalues()(0) : 0.0;  // NaN columns: two passes
+double smallest_eigenvalue(const UnitGram& unit) {
+  if (!(unit.norms.minCoeff() > 0.0)) return 0.0;  // a null or NaN column: two passes
+  const Eigen::SelfAdjointEigenSolver<Matrix> eigen(unit.gram, Eigen::EigenvaluesOnly);
+  return eigen.info() == Eigen::Success ? eigen.eigenvalues()(0) : 0.0;
 }
 
 // Y ← Q, M Y in `my`, with Y = V H + Q R: passes of block classical Gram–Schmidt against V (BLAS-3), M Y
@@ -172,13 +181,14 @@ Projection orthonormalise(const Columns& v, const Columns& mv, const Sparse& mas
     subtract_product(y, v, step.c);
     my = symmetric_times(mass, y);
     const bool kept = (squared_m_norms(y, my) >= kKeptNorm * kKeptNorm * before).all();
-    const bool last = pass == 1 || (kept && smallest_unit_gram_eigenvalue(y, my) >= kSinglePassGram);
+    const UnitGram unit = unit_gram(y, my);
+    const bool last = pass == 1 || (kept && smallest_eigenvalue(unit) >= kSinglePassGram);
     std::optional<Matrix> r;
-    if (kept || pass == 0) r = cholesky_qr(y, my);
+    if (kept || pass == 0) r = cholesky_qr(y, my, unit);
     // Closing after one pass: Cholesky–QR once more on the block alone (no pass over V), which takes its
     // columns' mutual orthogonality from ε κ² back to ε.
     if (r && last) {
-      if (const std::optional<Matrix> again = cholesky_qr(y, my)) r = (*again * *r).eval();
+      if (const std::optional<Matrix> again = cholesky_qr(y, my, unit_gram(y, my))) r = (*again * *r).eval();
     }
     if (r) {
       step.r = std::move(*r);

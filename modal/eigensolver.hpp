@@ -6,10 +6,19 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <optional>
 #include <vector>
 
 namespace railmodal::modal {
+
+// The frequency f = ω/2π (Hz) of an eigenvalue λ = ω² of the pencil (K, M), 0 for λ ≤ 0 (a zero-frequency
+// mode's round-off).
+inline double eigenvalue_hz(double lambda) {
+  return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
+}
 
 // Which modes to compute: the lowest `count`, or all up to `max_frequency_hz`
 // (exactly one of the two).

@@ -26,6 +26,7 @@
 #include "common/interrupt.hpp"
 #include "common/log.hpp"
 #include "modal/blas.hpp"
+#include "modal/eigensolver.hpp"
 #include "modal/shifted_pencil.hpp"
 
 namespace railmodal::modal {
@@ -35,10 +36,6 @@ namespace {
 using Sparse = Eigen::SparseMatrix<double>;
 using Index = Eigen::Index;
 constexpr std::array<Parity, 2> kParities{Parity::even, Parity::odd};
-
-double hz(double lambda) {
-  return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
-}
 
 struct ClassPencil {
   Sparse basis, stiffness, mass;  // T, TᵀKT, TᵀMT
@@ -206,14 +203,15 @@ class ClassCounts {
     counts[0] = count(0, lambda);
     if (child_ > 0) {
       if (recv(socket_, &counts[1], sizeof counts[1], MSG_WAITALL) != sizeof counts[1] || counts[1] < 0) {
-        throw NumericalError(log::cat("mirror split: the odd class's inertia count at ", hz(lambda),
+        throw NumericalError(log::cat("mirror split: the odd class's inertia count at ",
+                                      eigenvalue_hz(lambda),
                                       " Hz failed (a singular pencil, or out of memory)"));
       }
     } else {
       counts[1] = count(1, lambda);
     }
-    log::info("inertia: ", counts[0] + counts[1], " eigenvalues below ", hz(lambda), " Hz (", counts[0],
-              " even, ", counts[1], " odd)");
+    log::info("inertia: ", counts[0] + counts[1], " eigenvalues below ", eigenvalue_hz(lambda), " Hz (",
+              counts[0], " even, ", counts[1], " odd)");
     return counts;
   }
 
@@ -365,18 +363,19 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
     }
   }
   if (counted[0] + counted[1] == 0) {
-    throw InputError(log::cat("mode selection: no mode below ", hz(lambda_limit), " Hz"));
+    throw InputError(log::cat("mode selection: no mode below ", eigenvalue_hz(lambda_limit), " Hz"));
   }
 
   // 3. Each class's modes below the limit, proven by the per-class solver, then checked against the count.
   // max_frequency_hz rounds λ_limit: the count the classes are held to is this one (checked below).
   std::array<ModeSelection, 2> below;
   for (int c = 0; c < 2; ++c) {
-    below[c] = {
-        .count = std::nullopt, .max_frequency_hz = hz(lambda_limit), .count_below_max_frequency = counted[c]};
+    below[c] = {.count = std::nullopt,
+                .max_frequency_hz = eigenvalue_hz(lambda_limit),
+                .count_below_max_frequency = counted[c]};
   }
-  log::info("mirror split: ", counted[0], " even and ", counted[1], " odd modes below ", hz(lambda_limit),
-            " Hz (counted in ", clock.lap(), " s), the classes solved ",
+  log::info("mirror split: ", counted[0], " even and ", counted[1], " odd modes below ",
+            eigenvalue_hz(lambda_limit), " Hz (counted in ", clock.lap(), " s), the classes solved ",
             concurrent_ ? "in two processes" : "one after the other");
   const std::array<EigenPairs, 2> found =
       solve_classes(concurrent_, classes[1].basis.cols(), counted[1], [&](int c) {
@@ -386,8 +385,8 @@ EigenPairs MirrorSplitEigensolver::lowest_modes(const Sparse& stiffness, const S
         EigenPairs pairs = per_class_.lowest_modes(classes[c].stiffness, classes[c].mass, below[c]);
         if (pairs.omega.size() != counted[c]) {
           throw NumericalError(log::cat("mirror split: ", pairs.omega.size(), " ", name(kParities[c]),
-                                        " modes found below ", hz(lambda_limit), " Hz, the inertia count is ",
-                                        counted[c]));
+                                        " modes found below ", eigenvalue_hz(lambda_limit),
+                                        " Hz, the inertia count is ", counted[c]));
         }
         return pairs;
       });

@@ -24,6 +24,7 @@
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "modal/eigensolver.hpp"
 #include "modal/mirror_split_eigensolver.hpp"
 #include "modal/shifted_pencil.hpp"
 
@@ -40,10 +41,6 @@ using Index = Eigen::Index;
 constexpr double kBoundaryGap = 1e-4;
 // MPI counts are int: the modes travel in messages of at most 2^27 doubles (1 GiB).
 constexpr Index kMessageDoubles = Index{1} << 27;
-
-double hz(double lambda) {
-  return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
-}
 
 // One symmetry class (eq. 2.6i), or the whole model: its pencil, its inertia counts known on every rank,
 // and this rank's factorisation, made at its first use.
@@ -365,8 +362,9 @@ EigenPairs class_modes(SymmetryClass& symmetry_class, std::vector<Slice> slices,
       ++k;
       continue;
     }
-    log::info("mpi: ", symmetry_class.name, " class, modes at ", hz(below(below.size() - 1)), " and ",
-              hz(above(0)), " Hz on either side of a slice boundary: the two slices solved again as one");
+    log::info("mpi: ", symmetry_class.name, " class, modes at ", eigenvalue_hz(below(below.size() - 1)),
+              " and ", eigenvalue_hz(above(0)),
+              " Hz on either side of a slice boundary: the two slices solved again as one");
     Slice& joined = slices[k - 1];
     joined.upper = slices[k].upper, joined.count_upper = slices[k].count_upper;
     parts[k - 1] =
@@ -436,13 +434,8 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
   MPI_Comm_rank(communicator_, &rank);
   MPI_Comm_size(communicator_, &size);
   const Index n = stiffness.rows();
-  if (stiffness.cols() != n || mass.rows() != n || mass.cols() != n) {
-    throw InputError("slicing eigensolver: K and M must be square and of one size");
-  }
-  require_symmetric(stiffness, "slicing eigensolver", "stiffness");
-  require_symmetric(mass, "slicing eigensolver", "mass");
+  require_sliceable(stiffness, mass, selection);
   if (mirror_) require_mirror_invariant(stiffness, mass, *mirror_);
-  validate(selection, n - 1, n);
   log::Stopwatch clock;
 
   // 1. The class pencils (eqs. 2.6i–2.6j), or the whole model.
@@ -479,7 +472,7 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
             log::cat(c == 0 ? " (" : ", ", below[c], " ", classes[c].name, c + 1 == class_count ? ")" : "");
       }
       log::info("inertia: ", std::accumulate(below.begin(), below.end(), Index{0}), " eigenvalues below ",
-                hz(lambda), " Hz", by_class);
+                eigenvalue_hz(lambda), " Hz", by_class);
     }
     return below;
   };
@@ -493,11 +486,12 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
     counted = counts_below(lambda_limit);
   }
   const Index total = std::accumulate(counted.begin(), counted.end(), Index{0});
-  if (total == 0) throw InputError(log::cat("mode selection: no mode below ", hz(lambda_limit), " Hz"));
+  if (total == 0)
+    throw InputError(log::cat("mode selection: no mode below ", eigenvalue_hz(lambda_limit), " Hz"));
   const double counting_seconds = clock.lap();
   if (rank == 0) {
-    log::info("mpi: ", total, " modes below ", hz(lambda_limit), " Hz on ", size, " ranks (counted in ",
-              counting_seconds, " s)");
+    log::info("mpi: ", total, " modes below ", eigenvalue_hz(lambda_limit), " Hz on ", size,
+              " ranks (counted in ", counting_seconds, " s)");
   }
 
   // 3. The rank plan and the slices, their boundaries counted before any mode is solved (eqs. 2.6k–2.6m).
@@ -532,8 +526,8 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
         const double seconds = slice_clock.lap();
         busy += seconds;
         log::info("mpi: rank ", rank, ", ", classes[c].name, " slice ", k + 1, " of ", slices[c].size(), " [",
-                  hz(slice.lower), ", ", hz(slice.upper), "] Hz: ", slice.count(), " modes, ",
-                  pencil.solves() - solves, " solves, ", seconds, " s");
+                  eigenvalue_hz(slice.lower), ", ", eigenvalue_hz(slice.upper), "] Hz: ", slice.count(),
+                  " modes, ", pencil.solves() - solves, " solves, ", seconds, " s");
       }
     }
     wait_for_all(communicator_);  // before the window's collective MPI_Win_free
@@ -550,8 +544,8 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
     found.push_back(class_modes(classes[c], slices[c], std::move(parts[c]), options_));
     if (found.back().omega.size() != counted[c]) {
       throw NumericalError(log::cat("mpi: ", found.back().omega.size(), " ", classes[c].name,
-                                    " modes found below ", hz(lambda_limit), " Hz, the inertia count is ",
-                                    counted[c]));
+                                    " modes found below ", eigenvalue_hz(lambda_limit),
+                                    " Hz, the inertia count is ", counted[c]));
     }
   }
   const Index m = selection.count.value_or(total);

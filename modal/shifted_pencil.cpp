@@ -12,6 +12,7 @@
 
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "modal/eigensolver.hpp"
 
 namespace railmodal::modal {
 
@@ -31,10 +32,6 @@ MUMPS_INT rank_communicator() {
 constexpr MUMPS_INT kGeneralSymmetric = 2;  // SYM = 2: LDLᵀ with 1x1 and 2x2 pivots, any inertia
 constexpr MUMPS_INT kMetisOrdering = 5;     // the smallest factors on the rail meshes (quick: 2.6e7 entries)
 constexpr int kWorkspaceRetries = 3;
-
-double hz(double lambda) {
-  return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
-}
 
 // Adds the seconds of its lifetime to `total`.
 class TimedScope {
@@ -141,8 +138,9 @@ void ShiftedPencil::factorize(double sigma) {
   }
   if (m.infog(1) < 0 || m.infog(28) > 0) {
     throw NumericalError(log::cat("shifted pencil: LDLT of K - sigma M failed at sigma = ", sigma, " (",
-                                  hz(sigma), " Hz; MUMPS INFOG(1) = ", m.infog(1), ", null pivots ",
-                                  m.infog(28), "): sigma is an eigenvalue to round-off or memory is short"));
+                                  eigenvalue_hz(sigma), " Hz; MUMPS INFOG(1) = ", m.infog(1),
+                                  ", null pivots ", m.infog(28),
+                                  "): sigma is an eigenvalue to round-off or memory is short"));
   }
 }
 

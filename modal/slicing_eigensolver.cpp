@@ -16,6 +16,7 @@
 #include "common/error.hpp"
 #include "common/log.hpp"
 #include "modal/block_lanczos.hpp"
+#include "modal/eigensolver.hpp"
 #include "modal/shifted_pencil.hpp"
 
 namespace railmodal::modal {
@@ -23,10 +24,6 @@ namespace railmodal::modal {
 namespace {
 
 using Sparse = Eigen::SparseMatrix<double>;
-
-double hz(double lambda) {
-  return std::sqrt(std::max(lambda, 0.0)) / (2.0 * std::numbers::pi);
-}
 
 // The `nev` eigenvalues nearest the pencil's shift σ: ARPACK dsaupd/dseupd in
 // shift-invert mode (mode 3), OP = (K − σM)⁻¹M, largest |θ| = 1/|λ − σ| ("LM";
@@ -224,7 +221,9 @@ std::optional<double> closing_boundary(double shift, const Pairs& above, Eigen::
   return middle;
 }
 
-void validate(const Sparse& stiffness, const Sparse& mass, const ModeSelection& selection) {
+}  // namespace
+
+void require_sliceable(const Sparse& stiffness, const Sparse& mass, const ModeSelection& selection) {
   if (stiffness.rows() != stiffness.cols() || mass.rows() != mass.cols() || stiffness.rows() != mass.rows()) {
     throw InputError("slicing eigensolver: K and M must be square and of one size");
   }
@@ -233,8 +232,6 @@ void validate(const Sparse& stiffness, const Sparse& mass, const ModeSelection& 
   validate(selection, stiffness.rows() - 1, stiffness.rows());  // shift-invert: at most n − 1 pairs
 }
 
-}  // namespace
-
 SlicingEigensolver::SlicingEigensolver(SlicingOptions options) : options_(options) {
   if (options_.modes_per_slice < 1) throw InputError("slicing eigensolver: modes per slice must be positive");
   if (options_.block_size < 1) throw InputError("slicing eigensolver: the block size must be positive");
@@ -242,7 +239,7 @@ SlicingEigensolver::SlicingEigensolver(SlicingOptions options) : options_(option
 
 EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sparse& mass,
                                             const ModeSelection& selection) const {
-  validate(stiffness, mass, selection);
+  require_sliceable(stiffness, mass, selection);
   const Eigen::Index n = stiffness.rows();
   // ‖K‖/‖M‖ bounds the spectrum: the scale of "small" eigenvalues.
   const double lambda_scale = one_norm(stiffness) / one_norm(mass);
@@ -344,8 +341,8 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
     }
     const Eigen::Index count = slice.lambda.size();
     if (count != inertia) {
-      const std::string where = log::cat("slice ", index + 1, " [", hz(lower), ", ", hz(upper.value_or(0.0)),
-                                         "] Hz: ", count, " modes found");
+      const std::string where = log::cat("slice ", index + 1, " [", eigenvalue_hz(lower), ", ",
+                                         eigenvalue_hz(upper.value_or(0.0)), "] Hz: ", count, " modes found");
       if (attempt++ > 0) {
         throw NumericalError(log::cat("slicing eigensolver: ", where, " but the inertia count is ", inertia,
                                       " (a mode was missed)"));
@@ -355,9 +352,10 @@ EigenPairs SlicingEigensolver::lowest_modes(const Sparse& stiffness, const Spars
       run = run_at_shift(pencil, 2 * std::max<Eigen::Index>(run.modes.lambda.size(), nev), nearest);
       continue;
     }
-    log::info("slice ", index + 1, " [", hz(lower), ", ", hz(*upper), "] Hz, shift ", hz(run.shift),
-              " Hz: ", count, " of the run's ", run.modes.lambda.size(), " modes, inertia ", inertia, " (",
-              pencil.solves() - solves_mark, " solves, ", seconds() - time_mark, " s)");
+    log::info("slice ", index + 1, " [", eigenvalue_hz(lower), ", ", eigenvalue_hz(*upper), "] Hz, shift ",
+              eigenvalue_hz(run.shift), " Hz: ", count, " of the run's ", run.modes.lambda.size(),
+              " modes, inertia ", inertia, " (", pencil.solves() - solves_mark, " solves, ",
+              seconds() - time_mark, " s)");
     solves_mark = pencil.solves(), time_mark = seconds();
     slices.push_back(std::move(slice));
     found += count;
@@ -440,8 +438,8 @@ Pairs slice_modes(ShiftedPencil& pencil, const Sparse& mass, double lower, Eigen
   for (int attempt = 0;; ++attempt) {
     Pairs slice = modes_in(run, lower, upper);
     if (slice.lambda.size() == count) return slice;
-    const std::string where =
-        log::cat("slice [", hz(lower), ", ", hz(upper), "] Hz: ", slice.lambda.size(), " modes found");
+    const std::string where = log::cat("slice [", eigenvalue_hz(lower), ", ", eigenvalue_hz(upper),
+                                       "] Hz: ", slice.lambda.size(), " modes found");
     if (attempt > 0) {
       throw NumericalError(log::cat("slicing eigensolver: ", where, " but the inertia count is ", count,
                                     " (a mode was missed)"));

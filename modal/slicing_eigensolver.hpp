@@ -41,6 +41,11 @@ class SlicingEigensolver final : public SymmetricEigensolver {
   SlicingOptions options_;
 };
 
+// InputError unless K and M are square, of one size and symmetric and the selection asks for at most n − 1
+// modes (shift-invert finds at most n − 1 pairs).
+void require_sliceable(const Eigen::SparseMatrix<double>& stiffness, const Eigen::SparseMatrix<double>& mass,
+                       const ModeSelection& selection);
+
 class ShiftedPencil;
 
 // The modes of one slice (lower, upper] of the pencil (K, M) whose inertia counts at both ends are known
