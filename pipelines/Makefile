@@ -196,21 +196,27 @@ endif
 
 # ---------------------------------------------------------------------------------------------------------
 # The coupled wheelset on two rails (cases/wheelset-track.mk): the preset's wheelset and rail, both corrected,
-# two roughness profiles, the scenario, the decoupled FOH and Newmark runs and a Dormand–Prince reference,
-# and the summary (pipelines/plot/wheelset_track_summary.py).
+# two roughness profiles, the scenario, the decoupled FOH and Newmark runs, FOH with the exact non-steady
+# theory, a Dormand–Prince reference over WT_REFERENCE_DURATION, and the summary
+# (pipelines/plot/wheelset_track_summary.py).
 WT := $(WS)-on-$(notdir $(RAIL))
 $(WT)/%.roughness.h5: $(BIN)/railmodal-roughness $(call args_file,$(WT)/args/roughness,$(RAIL_LENGTH) $(VEHICLE_SPEED) $(WT_STEP) $(WT_SEEDS))
 	$< --length $(RAIL_LENGTH) --speed $(VEHICLE_SPEED) --time-step $(WT_STEP) \
 	   --seed $(word $(if $(filter left,$*),1,2),$(WT_SEEDS)) --overwrite --quiet -o $@
-# $(call wt_scenario,duration,wheelset modes,rail modes,roughness folder): the coupled scenario (docs/usage.md)
-# into $@; without mode counts all stored modes, the roughness beside the scenario unless a folder is given.
+# $(call wt_scenario,duration,wheelset modes,rail modes,roughness folder,creep): the coupled scenario
+# (docs/usage.md) into $@; without mode counts all stored modes, the roughness beside the scenario unless a
+# folder is given, the creep model WT_CREEP unless given.
 wt_scenario = printf 'speed = %s\n[wheelset]\nmodes = "%s"\nstatic = "%s"\n$(if $2,mode_count = $2\n)[rail]\nmodes = "%s"\nstatic = "%s"\n$(if $3,mode_count = $3\n)[roughness]\nleft = "$4left.roughness.h5"\nright = "$4right.roughness.h5"\n[contact]\nwheel_profile = "%s"\nrail_profile = "%s"\ncreep = "%s"\n[time]\nend = %s\nstep = %s\n' \
   $(VEHICLE_SPEED) $(WS)/wheelset.modes.h5 $(WS)/wheelset.static.h5 $(RAIL)/rail.modes.h5 $(RAIL)/rail.static.h5 \
-  $(ROOT)/mesher/profiles/s1002.toml $(PROFILE) $(WT_CREEP) $1 $(WT_STEP) > $@
-# $(call wt_scenario_args,duration): what the scenario is made from, for its args file.
-wt_scenario_args = $(VEHICLE_SPEED) $1 $(WT_STEP) $(WT_CREEP) $(WS) $(RAIL)
+  $(ROOT)/mesher/profiles/s1002.toml $(PROFILE) $(or $5,$(WT_CREEP)) $1 $(WT_STEP) > $@
+# $(call wt_scenario_args,duration,creep): what the scenario is made from, for its args file.
+wt_scenario_args = $(VEHICLE_SPEED) $1 $(WT_STEP) $(or $2,$(WT_CREEP)) $(WS) $(RAIL)
 $(WT)/scenario.toml: $(call args_file,$(WT)/args/scenario,$(call wt_scenario_args,$(WT_DURATION)))
 	$(call wt_scenario,$(WT_DURATION))
+$(WT)/exact.toml: $(call args_file,$(WT)/args/exact,$(call wt_scenario_args,$(WT_DURATION),exact))
+	$(call wt_scenario,$(WT_DURATION),,,,exact)
+$(WT)/reference.toml: $(call args_file,$(WT)/args/reference-scenario,$(call wt_scenario_args,$(WT_REFERENCE_DURATION)))
+	$(call wt_scenario,$(WT_REFERENCE_DURATION))
 # What every coupled run reads besides its scenario.
 WT_BODIES := $(WT)/left.roughness.h5 $(WT)/right.roughness.h5 $(WS)/wheelset.modes.h5 $(WS)/wheelset.static.h5 \
              $(RAIL)/rail.modes.h5 $(RAIL)/rail.static.h5
@@ -219,10 +225,13 @@ $(WT)/foh.coupled.h5: $(WT_INPUTS)
 	$< -s $(WT)/scenario.toml --scheme decoupled --hold foh --overwrite --quiet -o $@
 $(WT)/newmark.coupled.h5: $(WT_INPUTS)
 	$< -s $(WT)/scenario.toml --scheme newmark --overwrite --quiet -o $@
-$(WT)/reference.coupled.h5: $(WT_INPUTS) $(call args_file,$(WT)/args/reference,$(WT_REFERENCE_ARGS))
-	$< -s $(WT)/scenario.toml --scheme dormand-prince $(WT_REFERENCE_ARGS) --overwrite --quiet -o $@
+$(WT)/exact.coupled.h5: $(BIN)/railmodal-wheelset-track $(WT)/exact.toml $(WT_BODIES)
+	$< -s $(WT)/exact.toml --scheme decoupled --hold foh --overwrite --quiet -o $@
+$(WT)/reference.coupled.h5: $(BIN)/railmodal-wheelset-track $(WT)/reference.toml $(WT_BODIES) \
+                            $(call args_file,$(WT)/args/reference,$(WT_REFERENCE_ARGS))
+	$< -s $(WT)/reference.toml --scheme dormand-prince $(WT_REFERENCE_ARGS) --overwrite --quiet -o $@
 $(WT)/summary.json: $(PIPE)/plot/wheelset_track_summary.py $(PIPE)/plot/mode_study.py $(WT)/foh.coupled.h5 \
-                    $(WT)/newmark.coupled.h5 $(WT)/reference.coupled.h5
+                    $(WT)/newmark.coupled.h5 $(WT)/exact.coupled.h5 $(WT)/reference.coupled.h5
 	$(PYTHON) $< --dir $(WT) -o $@
 
 # The study sweep (cases/wheelset-track.mk): for each pair k of WT_STUDY_WHEELSET_MODES and WT_STUDY_RAIL_MODES,

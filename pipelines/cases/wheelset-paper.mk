@@ -11,6 +11,7 @@ WHEELSET_MODES := 400
 # The coupled run on the rail-paper preset (cases/wheelset-track.mk): the study's 1 s.
 include $(ROOT)/pipelines/cases/wheelset-track.mk
 WT_DURATION := 1.0
+WT_REFERENCE_DURATION := 0.005
 # The study's sweep: wheelset modes 8, 16, ..., 400 with rail modes 40, 80, ..., 2000 (50 pairs, up to
 # 400 + 2 x 2000 = 4400 modes); a subset by e.g. WT_STUDY_WHEELSET_MODES="8 80 400" WT_STUDY_RAIL_MODES="40 400 2000".
 # No Dormand–Prince run by default (its cost per step grows as the square of the modes).

@@ -72,14 +72,19 @@ def row(scheme, pair, run, reference, dp_reference):
             "peak_rss_mb": run["peak_rss_mb"]}
 
 
+SHOWN_SECONDS = 0.05  # the time series' last 50 ms: the quick run whole, a readable stretch of the paper's 1 s
+
+
 def time_series_figure(path, runs, largest):
-    """The study's fig. 7: the schemes at the largest pair, the left contact's normal force and wheel."""
+    """The study's fig. 7: the schemes at the largest pair, the left contact's normal force and wheel, over
+    the runs' last SHOWN_SECONDS."""
     def draw(top, bottom):
         for scheme, run in runs.items():
             style = {"ls": "--"} if scheme == REFERENCE else {}
-            top.plot(1e3 * run["time"], 1e-3 * run["left"]["forces"][:, NORMAL], label=LABELS[scheme], lw=0.8,
-                     **style)
-            bottom.plot(1e3 * run["time"], 1e6 * vertical(run), label=LABELS[scheme], lw=0.8, **style)
+            shown = run["time"] >= run["time"][-1] - SHOWN_SECONDS
+            time = 1e3 * run["time"][shown]
+            top.plot(time, 1e-3 * run["left"]["forces"][shown, NORMAL], label=LABELS[scheme], lw=0.8, **style)
+            bottom.plot(time, 1e6 * vertical(run)[shown], label=LABELS[scheme], lw=0.8, **style)
 
     time_series_panels(path, f"{largest[0]} wheelset + 2 × {largest[1]} rail modes + static corrections",
                        "left normal force (kN)", "left wheel, vertical displacement (µm)", "time (ms)", draw)

@@ -1,16 +1,20 @@
 #!/usr/bin/python3
 """Summary of the coupled wheelset/two-rail runs (docs/usage.md, "Coupled wheelset/track runs").
 
-Reads foh.coupled.h5, newmark.coupled.h5 and reference.coupled.h5 (the Dormand–Prince reference) in --dir and
-writes --output (summary.json): per scheme the set-up and stepping times, steps and contact iterations; per
-side the mean normal force against the quasi-static N̄, its dynamic rms, min and max, the samples without
-contact, the mean creep forces; the discrepancy of each fixed-step scheme against the reference (formulation
-§4: ‖u − u_ref‖₂/‖u_ref‖₂ over the series, of the left wheel's vertical contact displacement and of the left
-normal force's deviation from N̄). Figures in --dir: wheelset_track_forces.png (the normal forces of the three
-schemes over the last 10 ms, left and right) and wheelset_track_spectra.png (the normal forces' amplitude
-spectra up to the rail modes' range).
+Reads foh.coupled.h5 and newmark.coupled.h5 (FASTSIM), exact.coupled.h5 (decoupled FOH with the exact
+non-steady theory) and reference.coupled.h5 (the Dormand–Prince reference, over the whole run or a first
+window of it: WT_REFERENCE_DURATION) in --dir and writes --output (summary.json): per run the set-up and
+stepping times, steps and contact iterations; per side the mean normal force against the quasi-static N̄, its
+dynamic rms, min and max, the samples without contact, the mean creep forces; the discrepancy of each
+fixed-step scheme against the reference over the reference's window (formulation §4: ‖u − u_ref‖₂/‖u_ref‖₂
+over the series, of the left wheel's vertical contact displacement and of the left normal force's deviation
+from N̄); Newmark against FOH and the exact theory against FASTSIM (both FOH) over the whole run. Figures in --dir:
+wheelset_track_forces.png (the normal forces of the three schemes over the reference window's last 10 ms,
+left and right) and wheelset_track_spectra.png (the normal forces' amplitude spectra up to the highest
+natural frequency of the bodies' bases).
 """
 import argparse
+import json
 import os
 
 import matplotlib
@@ -22,6 +26,7 @@ from artifacts import open_artifact  # noqa: E402
 from mode_study import discrepancy, save_figure, write_json  # noqa: E402
 
 SCHEMES = {"foh": "decoupled FOH", "newmark": "Newmark", "reference": "Dormand–Prince reference"}
+RUNS = {**SCHEMES, "exact": "decoupled FOH, exact non-steady theory"}
 SIDES = ["left", "right"]
 
 
@@ -32,6 +37,7 @@ def read_coupled(path):
         with open_artifact(path, "railmodal.coupled_result") as f:
             run = {key: f.attrs[key] for key in ["scheme", "setup_seconds", "stepping_seconds", "steps",
                                                  "contact_newton_iterations", "wheelset_modes", "rail_modes"]}
+            run["diagnostics"] = json.loads(f.attrs["diagnostics"])
             run["time"] = f["time"][()]
             for side in SIDES:
                 run[side] = {"forces": f[side + "/contact_forces"][()],
@@ -59,35 +65,59 @@ def side_summary(side):
             "mean_lateral_force": float(side["forces"][:, 2].mean())}
 
 
+def window_of(run, reference, name):
+    """The number of the run's samples that the reference covers, after checking that they are at the
+    reference's times (the same grid, the reference a first window of the run)."""
+    n = reference["time"].size
+    if run["time"].size < n or not np.allclose(run["time"][:n], reference["time"], rtol=0, atol=1e-12):
+        raise SystemExit(f"{name}: its {run['time'].size} samples do not start with the reference's {n} times")
+    return n
+
+
+def discrepancies(run, reference, n, what):
+    """Formulation §4 over the first n samples: the left wheel's vertical contact displacement and the left
+    normal force's deviation from N̄."""
+    left, ref_left = run["left"], reference["left"]
+    n_bar = ref_left["mean_normal_force"]
+    return {"discrepancy_wheel_vertical": discrepancy(left["wheel"][:n, 2], ref_left["wheel"][:n, 2], what),
+            "discrepancy_normal_force": discrepancy(left["forces"][:n, 0] - n_bar,
+                                                    ref_left["forces"][:n, 0] - n_bar, what)}
+
+
+def model_range_hz(run):
+    """The highest natural frequency of the decoupled run's state-space bases: |λ|max / 2π."""
+    return max(basis["spectral_radius"] for basis in run["diagnostics"]["bases"]) / (2 * np.pi)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--dir", required=True)
     parser.add_argument("-o", "--output", required=True)
     args = parser.parse_args()
-    runs = {scheme: read_coupled(os.path.join(args.dir, scheme + ".coupled.h5")) for scheme in SCHEMES}
-    reference = runs["reference"]
-    summary = {"wheelset_modes": int(reference["wheelset_modes"]), "rail_modes": int(reference["rail_modes"]),
-               "duration_s": float(reference["time"][-1]), "schemes": {}}
-    for scheme, run in runs.items():
+    runs = {name: read_coupled(os.path.join(args.dir, name + ".coupled.h5")) for name in RUNS}
+    reference, foh = runs["reference"], runs["foh"]
+    window = {name: window_of(run, reference, name) for name, run in runs.items()}
+    if runs["exact"]["time"].size != foh["time"].size:
+        raise SystemExit(f"exact: {runs['exact']['time'].size} samples, foh {foh['time'].size}")
+    summary = {"wheelset_modes": int(foh["wheelset_modes"]), "rail_modes": int(foh["rail_modes"]),
+               "duration_s": float(foh["time"][-1]), "reference_window_s": float(reference["time"][-1]),
+               "model_range_hz": model_range_hz(foh), "schemes": {}}
+    for name, run in runs.items():
         entry = {key: (float(run[key]) if "seconds" in key else int(run[key]))
                  for key in ["setup_seconds", "stepping_seconds", "steps", "contact_newton_iterations"]}
         entry.update({side: side_summary(run[side]) for side in SIDES})
-        if scheme != "reference":
-            if run["time"].size != reference["time"].size:
-                raise SystemExit(f"{scheme}: {run['time'].size} samples, the reference {reference['time'].size}")
-            left, ref_left = run["left"], reference["left"]
-            entry["discrepancy_wheel_vertical"] = discrepancy(left["wheel"][:, 2], ref_left["wheel"][:, 2], scheme)
-            n_bar = ref_left["mean_normal_force"]
-            entry["discrepancy_normal_force"] = discrepancy(left["forces"][:, 0] - n_bar,
-                                                            ref_left["forces"][:, 0] - n_bar, scheme)
-        summary["schemes"][scheme] = entry
+        if name in ["foh", "newmark"]:  # the exact theory's run is another model: against FASTSIM's below
+            entry.update(discrepancies(run, reference, window[name], name))
+        summary["schemes"][name] = entry
+    summary["newmark_against_foh"] = discrepancies(runs["newmark"], foh, foh["time"].size, "newmark")
+    summary["exact_against_fastsim"] = discrepancies(runs["exact"], foh, foh["time"].size, "exact")
 
     time = reference["time"]
-    window = time >= time[-1] - 0.01
+    shown = np.flatnonzero(time >= time[-1] - 0.01)
     fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for ax, side in zip(axes, SIDES):
         for scheme, label in SCHEMES.items():
-            ax.plot(time[window] * 1e3, runs[scheme][side]["forces"][window, 0] / 1e3, label=label,
+            ax.plot(time[shown] * 1e3, runs[scheme][side]["forces"][shown, 0] / 1e3, label=label,
                     lw=0.8, ls="--" if scheme == "reference" else "-")
         ax.set_ylabel(f"{side} normal force (kN)")
         ax.grid(alpha=0.3)
@@ -97,11 +127,14 @@ def main():
     save_figure(fig, os.path.join(args.dir, "wheelset_track_forces.png"))
 
     fig, ax = plt.subplots(figsize=(8, 4))
-    dt = time[1] - time[0]
-    for side in SIDES:
-        ax.semilogy(*amplitude_spectrum(runs["foh"][side]["forces"][:, 0], dt), lw=0.6,
-                    label=f"{side} (decoupled FOH)")
-    ax.set_xlim(0, 5000)
+    dt = foh["time"][1] - foh["time"][0]
+    for forces, label, style in [(foh["left"]["forces"], "left (decoupled FOH)", "-"),
+                                 (foh["right"]["forces"], "right (decoupled FOH)", "-"),
+                                 (runs["exact"]["left"]["forces"], "left (exact non-steady theory)", ":")]:
+        frequency, amplitude = amplitude_spectrum(forces[:, 0], dt)
+        kept = frequency <= summary["model_range_hz"]
+        ax.semilogy(frequency[kept], amplitude[kept], style, lw=0.6, label=label)
+    ax.set_xlim(0, summary["model_range_hz"])
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("normal force amplitude (N)")
     ax.grid(alpha=0.3)
@@ -110,10 +143,16 @@ def main():
     save_figure(fig, os.path.join(args.dir, "wheelset_track_spectra.png"))
 
     write_json(args.output, summary)
-    for scheme in ["foh", "newmark"]:
-        s = summary["schemes"][scheme]
-        print(f"{scheme}: set-up {s['setup_seconds']:.3g} s, stepping {s['stepping_seconds']:.3g} s, "
-              f"discrepancy (wheel z) {s['discrepancy_wheel_vertical']:.2e}, (force) {s['discrepancy_normal_force']:.2e}")
+    for name in ["foh", "newmark"]:
+        s = summary["schemes"][name]
+        print(f"{name}: set-up {s['setup_seconds']:.3g} s, stepping {s['stepping_seconds']:.3g} s, discrepancy "
+              f"over the reference's {summary['reference_window_s']:.3g} s (wheel z) "
+              f"{s['discrepancy_wheel_vertical']:.2e}, (force) {s['discrepancy_normal_force']:.2e}")
+    exact = summary["schemes"]["exact"]
+    print(f"exact: set-up {exact['setup_seconds']:.3g} s, stepping {exact['stepping_seconds']:.3g} s")
+    for pair in ["newmark_against_foh", "exact_against_fastsim"]:
+        d = summary[pair]
+        print(f"{pair}: (wheel z) {d['discrepancy_wheel_vertical']:.2e}, (force) {d['discrepancy_normal_force']:.2e}")
     left = summary["schemes"]["foh"]["left"]
     print(f"left normal force: mean {left['mean_normal_force']:.1f} N (N̄ {left['quasi_static_normal_force']:.1f}), "
           f"rms {left['dynamic_rms']:.1f} N, min {left['min']:.1f}, max {left['max']:.1f}, "

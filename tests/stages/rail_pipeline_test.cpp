@@ -132,6 +132,28 @@ TEST_F(RailPipelineTest, PlansTheStudySweep) {
   EXPECT_LT(force, table);
 }
 
+// make wheelset-track: FOH and Newmark on the scenario, FOH with the exact non-steady theory on its copy with
+// `creep = "exact"`, the Dormand–Prince reference on a copy over WT_REFERENCE_DURATION (quick: the whole
+// 50 ms; paper: the first 5 ms of its 1 s), then the summary from all four.
+TEST_F(RailPipelineTest, PlansTheCoupledRunWithItsReferenceWindow) {
+  const std::string quick = make("-n", "wheelset-track");
+  const std::string dir = file("runs/wheelset-quick-wheelset_s1002-on-rail-quick-uic60").string();
+  const std::size_t exact = position(quick, "-s " + dir + "/exact.toml --scheme decoupled --hold foh");
+  position(quick, "-s " + dir + "/scenario.toml --scheme newmark");
+  const std::size_t reference = position(quick, "-s " + dir + "/reference.toml --scheme dormand-prince");
+  const std::size_t summary = position(quick, "wheelset_track_summary.py --dir " + dir);
+  EXPECT_LT(exact, summary);
+  EXPECT_LT(reference, summary);
+  position(quick, "uic60.toml exact 0.05 5e-6 > " + dir + "/exact.toml");
+  position(quick, "uic60.toml fastsim 0.05 5e-6 > " + dir + "/reference.toml");
+
+  const std::string paper = make("-n CASE=paper", "wheelset-track");
+  const std::string paper_dir = file("runs/wheelset-paper-wheelset_s1002-on-rail-paper-uic60").string();
+  position(paper, "uic60.toml fastsim 0.005 5e-6 > " + paper_dir + "/reference.toml");
+  position(paper, "uic60.toml exact 1.0 5e-6 > " + paper_dir + "/exact.toml");
+  position(paper, "uic60.toml fastsim 1.0 5e-6 > " + paper_dir + "/scenario.toml");
+}
+
 // make wheelset-track-study: per pair of the two lists (k-th with k-th) a scenario with both mode counts and
 // one independent timed run per scheme, the Dormand–Prince run at the pair with the most modes in all (here
 // the first, not the last), the table from all of them; no Dormand–Prince run when turned off, as in the
