@@ -10,8 +10,8 @@ fixed-step scheme against the reference over the reference's window (formulation
 over the series, of the left wheel's vertical contact displacement and of the left normal force's deviation
 from N̄); Newmark against FOH and the exact theory against FASTSIM (both FOH) over the whole run. Figures in --dir:
 wheelset_track_forces.png (the normal forces of the three schemes over the reference window's last 10 ms,
-left and right) and wheelset_track_spectra.png (the normal forces' amplitude spectra up to the highest
-natural frequency of the bodies' bases).
+left and right) and wheelset_track_spectra.png (the normal forces' amplitude spectral densities, Welch, up to
+the highest natural frequency of the bodies' bases).
 """
 import argparse
 import json
@@ -24,6 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from artifacts import open_artifact  # noqa: E402
 from mode_study import discrepancy, save_figure, write_json  # noqa: E402
+from scipy.signal import welch  # noqa: E402
 
 SCHEMES = {"foh": "decoupled FOH", "newmark": "Newmark", "reference": "Dormand–Prince reference"}
 RUNS = {**SCHEMES, "exact": "decoupled FOH, exact non-steady theory"}
@@ -49,11 +50,16 @@ def read_coupled(path):
     return run
 
 
-def amplitude_spectrum(signal, dt):
-    """(frequencies, amplitudes) of the FFT amplitude spectrum 2|X_k|/N of the signal less its mean, from
-    the first non-zero frequency (the mean, e.g. the quasi-static force, is removed)."""
-    amplitude = 2 * np.abs(np.fft.rfft(signal - signal.mean())) / signal.size
-    return np.fft.rfftfreq(signal.size, dt)[1:], amplitude[1:]
+SEGMENT_SECONDS = 0.02  # Welch segments of 20 ms: 50 Hz resolution, 100 segments (half-overlapping) in 1 s
+
+
+def amplitude_spectral_density(signal, dt):
+    """(frequencies, √PSD) of the signal less its mean by Welch's method (Hann segments of SEGMENT_SECONDS or
+    the whole signal if shorter, half overlap), from the first non-zero frequency: averaged over segments, so
+    a 1 s run's spectrum is not the noise of a single periodogram."""
+    frequency, density = welch(signal - signal.mean(), fs=1.0 / dt,
+                               nperseg=min(signal.size, round(SEGMENT_SECONDS / dt)))
+    return frequency[1:], np.sqrt(density[1:])
 
 
 def side_summary(side):
@@ -131,12 +137,12 @@ def main():
     for forces, label, style in [(foh["left"]["forces"], "left (decoupled FOH)", "-"),
                                  (foh["right"]["forces"], "right (decoupled FOH)", "-"),
                                  (runs["exact"]["left"]["forces"], "left (exact non-steady theory)", ":")]:
-        frequency, amplitude = amplitude_spectrum(forces[:, 0], dt)
+        frequency, amplitude = amplitude_spectral_density(forces[:, 0], dt)
         kept = frequency <= summary["model_range_hz"]
         ax.semilogy(frequency[kept], amplitude[kept], style, lw=0.6, label=label)
     ax.set_xlim(0, summary["model_range_hz"])
     ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel("normal force amplitude (N)")
+    ax.set_ylabel("normal force, amplitude spectral density (N/√Hz)")
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()
