@@ -38,7 +38,6 @@ def read_coupled(path):
         with open_artifact(path, "railmodal.coupled_result") as f:
             run = {key: f.attrs[key] for key in ["scheme", "setup_seconds", "stepping_seconds", "steps",
                                                  "contact_newton_iterations", "wheelset_modes", "rail_modes"]}
-            run["diagnostics"] = json.loads(f.attrs["diagnostics"])
             run["time"] = f["time"][()]
             for side in SIDES:
                 run[side] = {"forces": f[side + "/contact_forces"][()],
@@ -48,6 +47,14 @@ def read_coupled(path):
     except KeyError as error:
         raise SystemExit(f"{path}: not a readable railmodal.coupled_result artifact ({error})")
     return run
+
+
+def amplitude_spectrum(signal, dt):
+    """(frequencies, amplitudes) of the FFT amplitude spectrum 2|X_k|/N of the signal less its mean, from
+    the first non-zero frequency (the mean, e.g. the quasi-static force, is removed): a sine's amplitude at
+    its own frequency (linear_response.py compares them)."""
+    amplitude = 2 * np.abs(np.fft.rfft(signal - signal.mean())) / signal.size
+    return np.fft.rfftfreq(signal.size, dt)[1:], amplitude[1:]
 
 
 SEGMENT_SECONDS = 0.02  # Welch segments of 20 ms: 50 Hz resolution, 100 segments (half-overlapping) in 1 s
@@ -90,9 +97,14 @@ def discrepancies(run, reference, n, what):
                                                     ref_left["forces"][:n, 0] - n_bar, what)}
 
 
-def model_range_hz(run):
-    """The highest natural frequency of the decoupled run's state-space bases: |λ|max / 2π."""
-    return max(basis["spectral_radius"] for basis in run["diagnostics"]["bases"]) / (2 * np.pi)
+def model_range_hz(path):
+    """The highest natural frequency of a decoupled run's state-space bases: |λ|max / 2π (its diagnostics)."""
+    try:
+        with open_artifact(path, "railmodal.coupled_result") as f:
+            bases = json.loads(f.attrs["diagnostics"])["bases"]
+            return max(basis["spectral_radius"] for basis in bases) / (2 * np.pi)
+    except (KeyError, TypeError, ValueError) as error:
+        raise SystemExit(f"{path}: no state-space bases in its diagnostics ({error!r})")
 
 
 def main():
@@ -107,7 +119,7 @@ def main():
         raise SystemExit(f"exact: {runs['exact']['time'].size} samples, foh {foh['time'].size}")
     summary = {"wheelset_modes": int(foh["wheelset_modes"]), "rail_modes": int(foh["rail_modes"]),
                "duration_s": float(foh["time"][-1]), "reference_window_s": float(reference["time"][-1]),
-               "model_range_hz": model_range_hz(foh), "schemes": {}}
+               "model_range_hz": model_range_hz(os.path.join(args.dir, "foh.coupled.h5")), "schemes": {}}
     for name, run in runs.items():
         entry = {key: (float(run[key]) if "seconds" in key else int(run[key]))
                  for key in ["setup_seconds", "stepping_seconds", "steps", "contact_newton_iterations"]}
