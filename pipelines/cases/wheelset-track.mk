@@ -4,8 +4,8 @@
 # S1002 on UIC60, μ = 0.4, FASTSIM, 5 µs steps; the decoupled FOH and Newmark runs, FOH with the exact
 # non-steady theory (20 x 20 elements) over WT_DURATION (set by the preset that includes this file), and one
 # Dormand–Prince reference at tight tolerance (RelTol 1e-8, AbsTol 1e-14) over WT_REFERENCE_DURATION (default
-# the whole run; the paper preset's first 5 ms: its step is bound by the highest mode, ~3 µs, and each step
-# costs O(m²) at 4400 modes: 10 min for 5 ms, a day and a half for 1 s).
+# the whole run; the paper preset's first 5 ms: its step is bound by the stability of the highest mode, 0.3 µs
+# on average at 4400 modes, each step O(m²): 6 min for 5 ms, ~19 h for 1 s).
 WT_STEP := 5e-6
 WT_SEEDS := 1 2
 WT_CREEP := fastsim

@@ -8,10 +8,10 @@ stepping times, steps and contact iterations; per side the mean normal force aga
 dynamic rms, min and max, the samples without contact, the mean creep forces; the discrepancy of each
 fixed-step scheme against the reference over the reference's window (formulation §4: ‖u − u_ref‖₂/‖u_ref‖₂
 over the series, of the left wheel's vertical contact displacement and of the left normal force's deviation
-from N̄); Newmark against FOH and the exact theory against FASTSIM (both FOH) over the whole run. Figures in --dir:
-wheelset_track_forces.png (the normal forces of the three schemes over the reference window's last 10 ms,
-left and right) and wheelset_track_spectra.png (the normal forces' amplitude spectral densities, Welch, up to
-the highest natural frequency of the bodies' bases).
+from N̄); Newmark against FOH and the exact theory against FASTSIM (both FOH) over the whole run. Figures in
+--dir: wheelset_track_forces.png (the normal forces of the three schemes over the reference window's last
+10 ms, left and right) and wheelset_track_spectra.png (the normal forces' amplitude spectral densities, Welch,
+up to the highest natural frequency of the bodies' bases).
 """
 import argparse
 import json
