@@ -1,5 +1,6 @@
 #include "common/stage_tool.hpp"
 
+#include <algorithm>
 #include <iostream>
 #include <new>
 #include <sstream>
@@ -89,8 +90,10 @@ bool StageTool::is_common(const CLI::Option* option) const {
 
 nlohmann::json StageTool::parameters() const {
   nlohmann::json parameters = nlohmann::json::object();
-  for (const CLI::Option* option : app_.get_options())
-    if (!is_common(option)) parameters[option->get_single_name()] = option_json(*option);
+  for (const CLI::Option* option : app_.get_options()) {
+    if (is_common(option) || std::ranges::find(not_recorded_, option) != not_recorded_.end()) continue;
+    parameters[option->get_single_name()] = option_json(*option);
+  }
   return parameters;
 }
 

@@ -49,6 +49,9 @@ class StageTool {
   // Add the tool's own options here, before run(). Defaults are captured, so
   // the echo and parameters() show the value of every option.
   CLI::App& app() { return app_; }
+  // An option that changes how the run is spread over processes, not what it writes (railmodal-eigs's
+  // --ranks-per-slice on MPI): echoed, left out of parameters(), so the artifact is the serial run's.
+  void not_recorded(const CLI::Option* option) { not_recorded_.push_back(option); }
 
   // Parses argv, echoes every option with its value to stderr (unless
   // --quiet), runs `body` and returns the exit status. Errors end in the one
@@ -67,7 +70,7 @@ class StageTool {
   const std::string& name() const { return name_; }
   // Overwrite::replace with --overwrite, Overwrite::refuse otherwise.
   io::Overwrite overwrite() const;
-  // The tool's options (all but --overwrite, --quiet, --help, --version) keyed
+  // The tool's options (all but --overwrite, --quiet, --help, --version and not_recorded()) keyed
   // by long name, e.g. {"fe": "beam.fe.h5", "modes": 40}: values that read
   // as JSON (numbers, true/false) are stored as such, others as strings;
   // options taking several values as lists; an unset option is null.
@@ -88,6 +91,7 @@ class StageTool {
   bool quiet_ = false;
   const CLI::Option* overwrite_option_ = nullptr;
   const CLI::Option* quiet_option_ = nullptr;
+  std::vector<const CLI::Option*> not_recorded_;
 };
 
 }  // namespace railmodal

@@ -42,20 +42,160 @@ constexpr double kBoundaryGap = 1e-4;
 // MPI counts are int: the modes travel in messages of at most 2^27 doubles (1 GiB).
 constexpr Index kMessageDoubles = Index{1} << 27;
 
+// Until `request` completes, without OpenMPI's busy polling of a blocking call: a waiting rank would take the
+// core of a rank still factorising (2 ranks on this 2-core machine).
+void wait_without_polling(MPI_Request& request, std::chrono::microseconds period) {
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(period);
+  }
+}
+
+// Until every rank of the communicator has come here.
+void wait_for_all(MPI_Comm communicator) {
+  MPI_Request request;
+  MPI_Ibarrier(communicator, &request);
+  wait_without_polling(request, std::chrono::milliseconds(2));
+}
+
+struct SymmetryClass;
+
+// What a group's leader tells the group's other ranks to do (eq. 2.6o): build their part of a class's pencil,
+// make one of its collective calls, or stop.
+struct Command {
+  enum class Kind : int { open, factorize, solve, release, stop };
+  Kind kind = Kind::stop;
+  int symmetry_class = 0;
+  double sigma = 0.0;
+  std::int64_t columns = 0;
+};
+
+// The ranks of the job in groups of G consecutive ranks (eq. 2.6o), each group one worker of the plan: its
+// leader (the group's rank 0) takes part in the plan on the communicator of the leaders and runs the
+// Lanczos, and all the group's ranks factorise and solve its shifted pencils with the distributed MUMPS.
+class WorkerGroup {
+ public:
+  WorkerGroup(MPI_Comm world, int ranks_per_slice) : size_(ranks_per_slice) {
+    int rank = 0;
+    MPI_Comm_rank(world, &rank);
+    MPI_Comm_split(world, rank / size_, rank, &ranks_);
+    MPI_Comm_dup(ranks_, &commands_);  // the commands apart from MUMPS's own messages
+    MPI_Comm_split(world, rank % size_ == 0 ? 0 : MPI_UNDEFINED, rank, &leaders_);
+  }
+  ~WorkerGroup() {
+    MPI_Comm_free(&commands_);
+    MPI_Comm_free(&ranks_);
+    if (leaders_ != MPI_COMM_NULL) MPI_Comm_free(&leaders_);
+  }
+  WorkerGroup(const WorkerGroup&) = delete;
+  WorkerGroup& operator=(const WorkerGroup&) = delete;
+
+  bool leader() const { return leaders_ != MPI_COMM_NULL; }
+  // The communicator of the plan (eqs. 2.6k–2.6n): the leaders.
+  MPI_Comm leaders() const { return leaders_; }
+  int size() const { return size_; }
+
+  // On the leader: the pencil K − σM of a class over the group's ranks, the others told to build theirs.
+  std::unique_ptr<ShiftedPencil> pencil(int symmetry_class, const Sparse& stiffness,
+                                        const Sparse& mass) const {
+    if (size_ == 1) return std::make_unique<ShiftedPencil>(stiffness, mass);  // MUMPS on MPI_COMM_SELF
+    broadcast({Command::Kind::open, symmetry_class, 0.0, 0});
+    return std::make_unique<ShiftedPencil>(stiffness, mass, pencil_group(0, symmetry_class));
+  }
+  // On the leader, its pencils released: the other ranks leave follow().
+  void stop() const {
+    if (size_ > 1) broadcast({});
+  }
+  // On the other ranks: the leader's commands carried out on their parts of the class pencils (the same K and
+  // M as the leader's), until it stops.
+  void follow(const std::vector<SymmetryClass>& classes) const;
+
+ private:
+  // From the leader to the group's ranks; a rank waiting for its next command sleeps in 0.2 ms steps (a
+  // solve on the test rail takes ~0.1 ms).
+  void broadcast(Command& command) const {
+    MPI_Request request;
+    MPI_Ibcast(&command, sizeof(Command), MPI_BYTE, 0, commands_, &request);
+    wait_without_polling(request, std::chrono::microseconds(200));
+  }
+  void broadcast(Command&& command) const { broadcast(command); }
+  // The group of the pencil of one class: a leader has one pencil per class (both classes are counted in
+  // turn), and so has each of its followers.
+  ShiftedPencil::Group pencil_group(int rank, int symmetry_class) const {
+    auto announce = [this, symmetry_class](ShiftedPencil::Call call, double sigma, Index columns) {
+      const Command::Kind kind = call == ShiftedPencil::Call::factorize ? Command::Kind::factorize
+                                 : call == ShiftedPencil::Call::solve   ? Command::Kind::solve
+                                                                        : Command::Kind::release;
+      broadcast({kind, symmetry_class, sigma, columns});
+    };
+    return {static_cast<int>(MPI_Comm_c2f(ranks_)), rank, size_, announce};
+  }
+
+  int size_ = 1;
+  MPI_Comm ranks_ = MPI_COMM_NULL, commands_ = MPI_COMM_NULL, leaders_ = MPI_COMM_NULL;
+};
+
 // One symmetry class (eq. 2.6i), or the whole model: its pencil, its inertia counts known on every rank,
-// and this rank's factorisation, made at its first use.
+// and this worker's factorisation, made at its first use.
 struct SymmetryClass {
   std::string name;
   Sparse basis;  // T_c; empty for the whole model
   Sparse stiffness, mass;
   double lambda_scale = 0.0;       // ‖K‖₁/‖M‖₁ of the class pencil
   std::map<double, Index> counts;  // λ → ν(λ) (eq. 2.6b)
+  int index = 0;
+  const WorkerGroup* group = nullptr;
   std::unique_ptr<ShiftedPencil> pencil;
 
   ShiftedPencil& shifted() {
-    if (!pencil) pencil = std::make_unique<ShiftedPencil>(stiffness, mass);
+    if (!pencil) pencil = group->pencil(index, stiffness, mass);
     return *pencil;
   }
+};
+
+void WorkerGroup::follow(const std::vector<SymmetryClass>& classes) const {
+  int rank = 0;
+  MPI_Comm_rank(ranks_, &rank);
+  std::vector<std::unique_ptr<ShiftedPencil>> pencils(classes.size());
+  for (Command command;;) {
+    broadcast(command);
+    const int c = command.symmetry_class;
+    switch (command.kind) {
+      case Command::Kind::open:
+        pencils[c] =
+            std::make_unique<ShiftedPencil>(classes[c].stiffness, classes[c].mass, pencil_group(rank, c));
+        break;
+      case Command::Kind::factorize:
+        pencils[c]->factorize(command.sigma);
+        break;
+      case Command::Kind::solve:
+        pencils[c]->solve(nullptr, command.columns);
+        break;
+      case Command::Kind::release:
+        pencils[c].reset();
+        break;
+      case Command::Kind::stop:
+        return;
+    }
+  }
+}
+
+// On a leader: the group's other ranks follow until the leader's pencils are released, also when it fails.
+class Followers {
+ public:
+  Followers(const WorkerGroup& group, std::vector<SymmetryClass>& classes)
+      : group_(group), classes_(classes) {}
+  ~Followers() {
+    for (SymmetryClass& c : classes_) c.pencil.reset();
+    group_.stop();
+  }
+  Followers(const Followers&) = delete;
+  Followers& operator=(const Followers&) = delete;
+
+ private:
+  const WorkerGroup& group_;
+  std::vector<SymmetryClass>& classes_;
 };
 
 // A slice (lower, upper] of a class with the inertia counts at both ends (eq. 2.6d).
@@ -64,18 +204,6 @@ struct Slice {
   Index count_lower = 0, count_upper = 0;
   Index count() const { return count_upper - count_lower; }
 };
-
-// Until every rank of the communicator has come here, without OpenMPI's busy polling of a blocking call:
-// a waiting rank would take the core of a rank still factorising (2 ranks on this 2-core machine).
-void wait_for_all(MPI_Comm communicator) {
-  MPI_Request request;
-  MPI_Ibarrier(communicator, &request);
-  for (int done = 0;;) {
-    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-    if (done) return;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-}
 
 // User and system time of this process: against the wall time, what a loaded machine took from it.
 double processor_seconds() {
@@ -421,33 +549,43 @@ void Session::abort(int status) const {
   std::abort();  // not reached: MPI_Abort ends the job
 }
 
+void require_groups(int ranks_per_slice, const Session& session) {
+  if (!(ranks_per_slice >= 1) || session.size() % ranks_per_slice != 0) {
+    throw InputError(log::cat("--ranks-per-slice ", ranks_per_slice, ": the job's ", session.size(),
+                              " ranks (mpirun -np) are not a multiple of it"));
+  }
+}
+
 MpiSlicingEigensolver::MpiSlicingEigensolver(SlicingOptions options, std::optional<MirrorMap> mirror,
-                                             const Session& session)
-    : options_(options), mirror_(std::move(mirror)), session_(session) {
+                                             const Session& session, int ranks_per_slice)
+    : options_(options), mirror_(std::move(mirror)), session_(session), ranks_per_slice_(ranks_per_slice) {
   if (options_.modes_per_slice < 1) throw InputError("slicing eigensolver: modes per slice must be positive");
   if (options_.block_size < 1) throw InputError("slicing eigensolver: the block size must be positive");
+  require_groups(ranks_per_slice_, session_);
 }
 
 EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sparse& mass,
                                                const ModeSelection& selection) const {
-  int rank = 0, size = 1;
-  MPI_Comm_rank(communicator_, &rank);
-  MPI_Comm_size(communicator_, &size);
   const Index n = stiffness.rows();
   require_sliceable(stiffness, mass, selection);
   if (mirror_) require_mirror_invariant(stiffness, mass, *mirror_);
   log::Stopwatch clock;
+  const WorkerGroup group(MPI_COMM_WORLD, ranks_per_slice_);
 
-  // 1. The class pencils (eqs. 2.6i–2.6j), or the whole model.
+  // 1. The class pencils (eqs. 2.6i–2.6j), or the whole model, on every rank (a group's ranks factorise
+  //    them together, eq. 2.6o).
   std::vector<SymmetryClass> classes;
   auto add_class = [&](std::string class_name, Sparse basis, Sparse class_stiffness, Sparse class_mass) {
     const double lambda_scale = one_norm(class_stiffness) / one_norm(class_mass);
+    const int index = static_cast<int>(classes.size());
     classes.push_back({std::move(class_name),
                        std::move(basis),
                        std::move(class_stiffness),
                        std::move(class_mass),
                        lambda_scale,
                        {},
+                       index,
+                       &group,
                        nullptr});
   };
   if (mirror_) {
@@ -458,13 +596,26 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
   } else {
     add_class("whole", Sparse(), stiffness, mass);
   }
+  if (!group.leader()) {
+    group.follow(classes);
+    return {Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)};
+  }
+  const Followers followers(group, classes);
+  const MPI_Comm communicator = group.leaders();
+  int rank = 0, size = 1;
+  MPI_Comm_rank(communicator, &rank);
+  MPI_Comm_size(communicator, &size);
+  if (rank == 0 && group.size() > 1) {
+    log::info("mpi: ", size * group.size(), " ranks in ", size, " groups of ", group.size(),
+              ", each slice's pencil factorised by its group (distributed MUMPS)");
+  }
   const int class_count = static_cast<int>(classes.size());
 
   // 2. The frequency limit λ* and each class's count below it, class c counted on rank c mod N.
   auto counts_below = [&](double lambda) {
     std::vector<CountTask> tasks;
     for (int c = 0; c < class_count; ++c) tasks.push_back({c, lambda, c % size});
-    const std::vector<Index> below = count_in_parallel(classes, tasks, communicator_, rank);
+    const std::vector<Index> below = count_in_parallel(classes, tasks, communicator, rank);
     if (rank == 0) {
       std::string by_class;
       for (int c = 0; c < class_count; ++c) {
@@ -497,7 +648,7 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
   // 3. The rank plan and the slices, their boundaries counted before any mode is solved (eqs. 2.6k–2.6m).
   const std::vector<int> plan = plan_ranks(counted, size);
   const std::vector<std::vector<Slice>> slices =
-      place_slices(classes, lambda_limit, counted, plan, options_.modes_per_slice, communicator_, rank);
+      place_slices(classes, lambda_limit, counted, plan, options_.modes_per_slice, communicator, rank);
   const double placing_seconds = clock.lap();
   if (rank == 0) log::info("mpi: slice boundaries placed in ", placing_seconds, " s");
 
@@ -507,7 +658,7 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
   std::vector<SolvedSlice> solved;
   double busy = 0.0;
   {
-    SliceCounters counters(class_count, communicator_);
+    SliceCounters counters(class_count, communicator);
     for (int step = 0; step < class_count; ++step) {
       const int c = (plan[rank] + step) % class_count;
       const Index slice_count = static_cast<Index>(slices[c].size());
@@ -527,16 +678,18 @@ EigenPairs MpiSlicingEigensolver::lowest_modes(const Sparse& stiffness, const Sp
         busy += seconds;
         log::info("mpi: rank ", rank, ", ", classes[c].name, " slice ", k + 1, " of ", slices[c].size(), " [",
                   eigenvalue_hz(slice.lower), ", ", eigenvalue_hz(slice.upper), "] Hz: ", slice.count(),
-                  " modes, ", pencil.solves() - solves, " solves, ", seconds, " s");
+                  " modes, ", pencil.solves() - solves, " solves, ", seconds, " s; factorisation ",
+                  pencil.factorization_megabytes_per_rank(), " MB per rank at most, ",
+                  pencil.factorization_megabytes_total(), " MB on the ", group.size(), " ranks of its group");
       }
     }
-    wait_for_all(communicator_);  // before the window's collective MPI_Win_free
+    wait_for_all(communicator);  // before the window's collective MPI_Win_free
   }
   log::info("mpi: rank ", rank, " solved ", solved.size(), " slices in ", busy, " s, done at ", clock.lap(),
             " s (", processor_seconds(), " s of processor time since the start)");
 
   // 5. The modes on rank 0, ascending within each class (eq. 2.6f), then merged (eq. 2.6i).
-  std::vector<std::vector<Pairs>> parts = gather_slices(solved, slices, communicator_, rank, size);
+  std::vector<std::vector<Pairs>> parts = gather_slices(solved, slices, communicator, rank, size);
   if (rank != 0) return {Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)};
   session_.use_node_cores();  // the other ranks are done
   std::vector<EigenPairs> found;

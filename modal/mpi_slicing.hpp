@@ -4,7 +4,9 @@
 // before any mode is solved (every boundary's count proves its slice complete, eq. 2.6d), each rank prefers
 // the slices of one class (ranks per class by the classes' mode counts) and takes the remaining slices of
 // the other class when its own are handed out (a shared counter per class on rank 0). Each rank factorises
-// its shifts with MUMPS on MPI_COMM_SELF; the modes are merged in ascending ω on rank 0.
+// its shifts with MUMPS on MPI_COMM_SELF, or (--ranks-per-slice G, eq. 2.6o) the ranks work in groups of G,
+// each group one worker of that plan whose leader runs the Lanczos and whose ranks factorise and solve
+// together with the distributed MUMPS; the modes are merged in ascending ω on rank 0.
 #pragma once
 
 #include <mpi.h>
@@ -42,12 +44,18 @@ class Session {
   int blas_threads_ = 1, eigen_threads_ = 1;  // before the ranks shared the node
 };
 
+// InputError unless the job's ranks are a whole number of groups of `ranks_per_slice` (eq. 2.6o).
+void require_groups(int ranks_per_slice, const Session& session);
+
 // The lowest modes over the ranks of MPI_COMM_WORLD: every rank calls lowest_modes with the same pencil
 // and selection; rank 0 returns the modes (the same as SlicingEigensolver's, by class through
-// MirrorSplitEigensolver's when `mirror` is given), the other ranks an empty set.
+// MirrorSplitEigensolver's when `mirror` is given), the other ranks an empty set. The ranks work in groups of
+// `ranks_per_slice` consecutive ranks, each group one worker of the plan whose shifted pencils are
+// factorised by the distributed MUMPS on the group's ranks (eq. 2.6o; 1: each rank alone, MPI_COMM_SELF).
 class MpiSlicingEigensolver final : public SymmetricEigensolver {
  public:
-  MpiSlicingEigensolver(SlicingOptions options, std::optional<MirrorMap> mirror, const Session& session);
+  MpiSlicingEigensolver(SlicingOptions options, std::optional<MirrorMap> mirror, const Session& session,
+                        int ranks_per_slice);
   EigenPairs lowest_modes(const Eigen::SparseMatrix<double>& stiffness,
                           const Eigen::SparseMatrix<double>& mass,
                           const ModeSelection& selection) const override;
@@ -56,7 +64,7 @@ class MpiSlicingEigensolver final : public SymmetricEigensolver {
   SlicingOptions options_;
   std::optional<MirrorMap> mirror_;
   const Session& session_;
-  MPI_Comm communicator_ = MPI_COMM_WORLD;
+  int ranks_per_slice_ = 1;
 };
 
 }  // namespace railmodal::modal::mpi

@@ -10,15 +10,34 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <functional>
 #include <memory>
 
 namespace railmodal::modal {
 
 class ShiftedPencil {
  public:
+  // The calls that every rank of a group makes together (MUMPS's collective phases).
+  enum class Call { factorize, solve, release };
+  // The ranks factorising one pencil together with the distributed MUMPS (docs/formulation.md eq. 2.6o;
+  // modal/mpi_slicing.cpp): each rank constructs the pencil from the same K and M, keeps its share of the
+  // entries (distributed input, ICNTL(18) = 3) and makes the same factorize and solve calls, the destructor
+  // included; the right-hand sides and solutions live on the group's rank 0, the leader (`x` is not read
+  // elsewhere), and so do M and the inertia count. `announce` runs on the leader before each collective
+  // call, so that the other ranks can be told to make it (σ for factorize, the columns for solve).
+  struct Group {
+    int communicator = 0;  // Fortran handle of the group's communicator (MPI_Comm_c2f)
+    int rank = 0, size = 1;
+    std::function<void(Call, double sigma, Eigen::Index columns)> announce;
+  };
+
   // One symbolic analysis (fill-reducing ordering) of the common pattern of K and M: the pattern of
   // K − σM does not depend on σ. K and M symmetric, of one size.
   ShiftedPencil(const Eigen::SparseMatrix<double>& stiffness, const Eigen::SparseMatrix<double>& mass);
+  // The same over the ranks of `group`, every rank calling it (defined in the MPI build only:
+  // railmodal_shifted_pencil_mpi).
+  ShiftedPencil(const Eigen::SparseMatrix<double>& stiffness, const Eigen::SparseMatrix<double>& mass,
+                Group group);
   ~ShiftedPencil();
   ShiftedPencil(const ShiftedPencil&) = delete;
   ShiftedPencil& operator=(const ShiftedPencil&) = delete;
@@ -43,6 +62,10 @@ class ShiftedPencil {
   double solve_seconds() const;
   // Entries of the current factor (its memory is 8 bytes each).
   double factor_entries() const;
+  // MUMPS's memory for the current factorisation (MB, INFOG(18) and INFOG(19)): on the rank that needs the
+  // most, and over all the ranks of the group.
+  double factorization_megabytes_per_rank() const;
+  double factorization_megabytes_total() const;
 
  private:
   struct Mumps;

@@ -9,6 +9,8 @@
 //   railmodal-eigs --fe rail.fe.h5 --modes 500 --symmetry none -o rail.modes.h5
 //   railmodal-eigs --fe wheelset.fe.h5 --modes 400 --base free -o wheelset-free.modes.h5
 //   mpirun -np 4 build/bin/mpi/railmodal-eigs --fe rail.fe.h5 --modes 2000 --solver slicing -o rail.modes.h5
+//   mpirun -np 8 build/bin/mpi/railmodal-eigs --fe rail.fe.h5 --modes 2000 --ranks-per-slice 4 -o
+//   rail.modes.h5
 //
 // Description: the base modes (K + Kw) φ = ω² M φ of a moving-frame FE model
 // (docs/formulation.md §2, eq. 2.6), M-normalised and ascending, each checked
@@ -26,6 +28,8 @@
 // Built with RAILMODAL_WITH_MPI (build/bin/mpi/railmodal-eigs, the same options): the slicing solver's
 // symmetry classes and slices over the MPI ranks (modal/mpi_slicing.hpp), the checks, projection and
 // artifact on rank 0; a dense solve on rank 0 alone. A failure on any rank ends the job (MPI_Abort).
+// --ranks-per-slice G: groups of G ranks, each factorising its slices' pencils with the distributed MUMPS
+// (eq. 2.6o), when one factorisation does not fit one rank's memory.
 #include <algorithm>
 #include <memory>
 #include <numbers>
@@ -115,6 +119,15 @@ int main(int argc, char** argv) {
                   "auto: solve the even and odd modes of a mirror-symmetric rail apart; none: the whole "
                   "model at once")
       ->check(CLI::IsMember({"auto", "none"}));
+#ifdef RAILMODAL_WITH_MPI
+  int ranks_per_slice = 1;
+  tool.not_recorded(
+      tool.app()
+          .add_option("--ranks-per-slice", ranks_per_slice,
+                      "ranks factorising each slice's pencil together with the distributed MUMPS (a divisor "
+                      "of the job's ranks; 1: each rank its own slices)")
+          ->check(checks::positive_integer()));
+#endif
   std::string base_name = "attached";
   tool.app()
       .add_option("--base", base_name,
@@ -127,6 +140,9 @@ int main(int argc, char** argv) {
     if (modes_option->count()) selection.count = modes;
     if (frequency_option->count()) selection.max_frequency_hz = max_frequency;
     slicing.lanczos = lanczos_name == "arpack" ? Lanczos::arpack : Lanczos::block;
+#ifdef RAILMODAL_WITH_MPI
+    railmodal::modal::mpi::require_groups(ranks_per_slice, mpi);
+#endif
     railmodal::io::check_destination(out_path, tool.overwrite());
     railmodal::io::require_schema(fe_path, railmodal::modal::kFeSchema, "--fe");
 
@@ -147,7 +163,7 @@ int main(int argc, char** argv) {
     // On MPI the slices and classes over the ranks (no fork); a dense solve on rank 0 alone.
     if (uses_slicing(solver_name, fe.dof_count())) {
       split = std::make_unique<railmodal::modal::mpi::MpiSlicingEigensolver>(
-          slicing, symmetry == "auto" ? fe.mirror : std::nullopt, mpi);
+          slicing, symmetry == "auto" ? fe.mirror : std::nullopt, mpi, ranks_per_slice);
     } else if (!mpi.root()) {
       return;
     } else {

@@ -94,6 +94,22 @@ TEST_F(StageToolTest, ParametersHoldEveryToolOptionTyped) {
   EXPECT_EQ(parameters, expected);
 }
 
+// An option marked not_recorded (how the run is spread, e.g. railmodal-eigs's --ranks-per-slice) is echoed
+// but not among the parameters.
+TEST_F(StageToolTest, NotRecordedOptionIsEchoedButNotAParameter) {
+  TestTool t;
+  int ranks = 1;
+  t.tool.not_recorded(t.tool.app().add_option("--ranks", ranks, "ranks per group"));
+  nlohmann::json parameters;
+  CaptureStderr();
+  t.run({"--ranks", "4"}, [&] { parameters = t.tool.parameters(); });
+  const std::string err = GetCapturedStderr();
+  EXPECT_EQ(ranks, 4);
+  EXPECT_NE(err.find("   --ranks 4\n"), std::string::npos) << err;
+  EXPECT_FALSE(parameters.contains("ranks")) << parameters;
+  EXPECT_EQ(parameters["modes"], 40);
+}
+
 TEST_F(StageToolTest, ParametersOfDefaultsKeepListsAsLists) {
   TestTool t;
   nlohmann::json parameters;

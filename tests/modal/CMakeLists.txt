@@ -48,6 +48,11 @@ if(RAILMODAL_WITH_MPI)
   railmodal_add_test(mpi_eigs_test SOURCES mpi_eigs_test.cpp LIBS railmodal_modal)
   target_compile_definitions(mpi_eigs_test PRIVATE RAILMODAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(mpi_eigs_test railmodal-mesh-rail railmodal-assemble railmodal-eigs railmodal-eigs-mpi)
+  # The group option (--ranks-per-slice 2, distributed MUMPS per slice, eq. 2.6o): -np 2 and -np 4 against the
+  # serial tool, -np 3 refused.
+  railmodal_add_test(mpi_group_test SOURCES mpi_group_test.cpp LIBS railmodal_modal)
+  target_compile_definitions(mpi_group_test PRIVATE RAILMODAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_group_test railmodal-mesh-rail railmodal-assemble railmodal-eigs railmodal-eigs-mpi)
 else()
-  message(STATUS "railmodal: mpi_eigs_test skipped (no MPI or no MPI MUMPS)")
+  message(STATUS "railmodal: mpi_eigs_test and mpi_group_test skipped (no MPI or no MPI MUMPS)")
 endif()
