@@ -30,14 +30,14 @@ TEST_F(MpiGroup, SameModesAsTheSerialTool) {
               std::string::npos)
         << last_errors_;
     const auto [worst, max_rho] = compared(name);
-    // ω: a group factorises each shift otherwise than one rank (distributed fronts, other pivots and
-    // summation orders), a backward error ~ε‖K‖ that moves λ_r by up to ~ε‖K‖₁/‖M‖₁ (first order,
-    // φᵀMφ = 1): the gates of mpi_eigs_test (1e-12 for a cluster's mean, 5e-12 for a mode) plus
-    // ε‖K‖₁/(‖M‖₁ λ_r), 1.6e-8 at the lowest mode (43 Hz), below 1e-12 from 3.7 kHz up. Measured: 7.3e-10
-    // at 43 Hz (0.044 of ε‖K‖₁/(‖M‖₁ λ)); at most 0.21 of the allowance for a mode, 0.40 for a cluster's
-    // mean. (mpi_eigs_test's 5e-12 alone holds from the 8th mode, 487 Hz, up; the serial run's own ω differ
-    // from the Rayleigh quotients of its vectors by 9e-10 at 43 Hz: below that, 1e-12 is reproducibility of
-    // one factorisation.)
+    // ω (eq. 2.6p): a group factorises each shift otherwise than one rank (distributed fronts, other pivots
+    // and summation orders), a backward error ~ε‖K‖ that moves λ_r by up to ~ε‖K‖₁/‖M‖₁ (first order, φᵀMφ =
+    // 1): the gates of mpi_eigs_test (1e-12 for a cluster's mean, 5e-12 for a mode) plus ε‖K‖₁/(‖M‖₁
+    // λ_r), 1.6e-8 at the lowest mode (43 Hz), below 1e-12 from 3.7 kHz up. Measured: 7.3e-10 at 43 Hz (0.044
+    // of ε‖K‖₁/(‖M‖₁ λ)); at most 0.21 of the allowance for a mode, 0.40 for a cluster's mean.
+    // (mpi_eigs_test's 5e-12 alone holds from the 8th mode, 487 Hz, up; the serial run's own ω differ from
+    // the Rayleigh quotients of its vectors by 9e-10 at 43 Hz: below that, 1e-12 is reproducibility of one
+    // factorisation.)
     EXPECT_LT(worst.mean_ratio, 1.0);
     EXPECT_LT(worst.omega_ratio, 1.0);
     // Subspaces within their Davis–Kahan bounds (measured: 0.16 of them).

@@ -57,7 +57,7 @@ struct Agreement {
   double sine = 0.0;        // the largest principal angle's sine between a cluster's subspaces
   double sine_ratio = 0.0;  // that sine against its Davis–Kahan bound
   // |Δω|/ω of a mode, and of a cluster's mean, against 5e-12 and 1e-12 plus the round-off ε‖K‖₁/(‖M‖₁λ)
-  // of a factorisation of K − σM (mpi_group_test.cpp).
+  // of a factorisation of K − σM (eq. 2.6p; mpi_group_test.cpp).
   double omega_ratio = 0.0, mean_ratio = 0.0;
 };
 
