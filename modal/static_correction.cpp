@@ -3,7 +3,6 @@
 #include <Eigen/UmfPackSupport>
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -92,11 +91,10 @@ bool symmetric_to_round_off(const SparseMatrix& a) {
 }
 
 // The series of eqs. 5.7–5.8 from the residual fields X̂ = Ĝ B (right) and Ŷ = Ĝᵀ B (left), Ĝ = K_eq⁻¹ − Φ K̃⁻¹
-// Φᵀ: R₁ = −Ŷᵀ C_eq X̂, R₂ = Ŷᵀ C_eq Ĝ C_eq X̂ − Ŷᵀ M X̂. `static_displacements` is K_eq⁻¹ B (all DOFs); the
-// factorisation is released before K_eqᵀ's is made, so that the two never coexist (paper rail: 12.7 GB peak
-// with both, 9.3 GB without).
+// Φᵀ: R₁ = −Ŷᵀ C_eq X̂, R₂ = Ŷᵀ C_eq Ĝ C_eq X̂ − Ŷᵀ M X̂. `static_displacements` is K_eq⁻¹ B (all DOFs); Ŷ's
+// physical part by K_eq's own LU, transposed (eq. 5.20).
 void add_residual_series(const FeModel& fe, const ReducedModel& model, double speed,
-                         const Eigen::MatrixXd& shapes, std::optional<StaticFlexibility>& flexibility,
+                         const Eigen::MatrixXd& shapes, const StaticFlexibility& flexibility,
                          const ModalFlexibility& modal, const Eigen::MatrixXd& static_displacements,
                          StaticCorrection& correction) {
   if (shapes.rows() != fe.dof_count() || shapes.cols() != model.mode_count())
@@ -109,13 +107,11 @@ void add_residual_series(const FeModel& fe, const ReducedModel& model, double sp
   const SparseMatrix damping = equivalent_damping(fe, speed);
   const Eigen::MatrixXd damped = damping * right;
   const Eigen::MatrixXd residual_of_damped =
-      flexibility->solve(damped).displacements - shapes * modal.solve(shapes.transpose() * damped);
+      flexibility.solve(damped).displacements - shapes * modal.solve(shapes.transpose() * damped);
   const SparseMatrix k_eq = equivalent_stiffness(fe, speed);
   Eigen::MatrixXd left = right;
   if (!symmetric_to_round_off(k_eq)) {
-    flexibility.reset();
-    const StaticFlexibility transposed(fe, speed, true);
-    left = transposed.solve(unit_columns(fe.dof_count(), fe.contact_dofs)).displacements -
+    left = flexibility.solve_transposed(unit_columns(fe.dof_count(), fe.contact_dofs)).displacements -
            shapes * modal.solve_transposed(phi_c_t);
   }
   // Ĝ K_eq Ĝ = Ĝ (eq. 5.9) holds for the true left fields only: a check of them and of the subtraction.
@@ -126,26 +122,51 @@ void add_residual_series(const FeModel& fe, const ReducedModel& model, double sp
       left.transpose() * (damping * residual_of_damped) - left.transpose() * (fe.M * right);
 }
 
+using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
+
+// Eigen's UMFPACK LU, with UMFPACK's solve of the transposed system by the same factors (eq. 5.20).
+class TransposableLU : public Eigen::UmfPackLU<LongMatrix> {
+ public:
+  // x = Aᵀ⁻¹ b column by column; false if UMFPACK fails.
+  bool solve_transposed(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+    x.resize(b.rows(), b.cols());
+    for (Eigen::Index j = 0; j < b.cols(); ++j) {
+      const SuiteSparse_long status = umfpack_dl_solve(
+          UMFPACK_At, mp_matrix.outerIndexPtr(), mp_matrix.innerIndexPtr(), mp_matrix.valuePtr(),
+          x.col(j).data(), b.col(j).data(), m_numeric, m_control.data(), m_umfpackInfo.data());
+      if (status != UMFPACK_OK) return false;
+    }
+    return true;
+  }
+};
+
+// ‖A‖∞ = ‖Aᵀ‖₁: the largest row sum of |a_ij|.
+double max_row_sum(const LongMatrix& a) {
+  Eigen::VectorXd sums = Eigen::VectorXd::Zero(a.rows());
+  for (Eigen::Index j = 0; j < a.outerSize(); ++j) {
+    for (LongMatrix::InnerIterator it(a, j); it; ++it) sums(it.row()) += std::abs(it.value());
+  }
+  return sums.size() > 0 ? sums.maxCoeff() : 0.0;
+}
+
 }  // namespace
 
 // The stiffness and its LU; 64-bit indices (umfpack_dl): the LU of the paper rail's K_eq outgrows
 // umfpack_di's 32-bit workspace. UMFPACK keeps a reference to the matrix, which lives here with it.
 struct StaticFlexibility::Factorisation {
-  using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
   LongMatrix k_eq;
-  Eigen::UmfPackLU<LongMatrix> lu;
+  TransposableLU lu;
   Eigen::Index dofs = 0, fields = 0;
-  double norm = 0.0;  // ‖K_eq‖₁ (bordered)
+  double norm = 0.0, transposed_norm = 0.0;  // ‖K_eq‖₁, ‖K_eqᵀ‖₁ (bordered)
 };
 
-StaticFlexibility::StaticFlexibility(const FeModel& fe, double speed, bool transposed)
+StaticFlexibility::StaticFlexibility(const FeModel& fe, double speed)
     : factorisation_(std::make_unique<Factorisation>()), speed_(speed) {
   // With zero-frequency fields Φ₀ (the spin, a free body's rigid motions) K_eq is singular at V = 0: the
   // elastic response to loads that the fields' inertia balances (inertia relief) is the solution of the
   // bordered system with Φ₀ᵀ M X = 0 (eq. 5.5), exact and regular at every V.
   const Eigen::MatrixXd zero_fields = zero_frequency_fields(fe);
   SparseMatrix k_eq = equivalent_stiffness(fe, speed);
-  if (transposed) k_eq = SparseMatrix(k_eq.transpose());
   if (zero_fields.cols() > 0)
     k_eq = bordered(k_eq, fe.M * zero_fields);  // M symmetric: the border's transpose
   k_eq.makeCompressed();
@@ -155,6 +176,7 @@ StaticFlexibility::StaticFlexibility(const FeModel& fe, double speed, bool trans
   f.norm = one_norm(k_eq);
   f.k_eq = k_eq;
   f.k_eq.makeCompressed();
+  f.transposed_norm = max_row_sum(f.k_eq);
   f.lu.compute(f.k_eq);
   if (f.lu.info() != Eigen::Success) {
     throw NumericalError(log::cat("static solve: UMFPACK could not factorise K_eq at V = ", speed,
@@ -165,6 +187,13 @@ StaticFlexibility::StaticFlexibility(const FeModel& fe, double speed, bool trans
 StaticFlexibility::~StaticFlexibility() = default;
 
 StaticSolution StaticFlexibility::solve(const Eigen::MatrixXd& loads) const {
+  return solve_system(loads, false);
+}
+StaticSolution StaticFlexibility::solve_transposed(const Eigen::MatrixXd& loads) const {
+  return solve_system(loads, true);
+}
+
+StaticSolution StaticFlexibility::solve_system(const Eigen::MatrixXd& loads, bool transposed) const {
   const Factorisation& f = *factorisation_;
   StaticSolution solution;
   // No load (an undamped body's X₁ = K⁻¹ C X₀): no displacement, exactly (NaN loads are not zero).
@@ -174,14 +203,23 @@ StaticSolution StaticFlexibility::solve(const Eigen::MatrixXd& loads) const {
   }
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(f.dofs + f.fields, loads.cols());
   rhs.topRows(f.dofs) = loads;
-  const Eigen::MatrixXd x = f.lu.solve(rhs);
+  Eigen::MatrixXd x;
+  if (transposed) {
+    if (!f.lu.solve_transposed(rhs, x))
+      throw NumericalError(
+          log::cat("static solve: UMFPACK's transposed solve failed at V = ", speed_, " m/s"));
+  } else {
+    x = f.lu.solve(rhs);
+  }
   solution.displacements = x.topRows(f.dofs);
-  const double residual = (f.k_eq * x - rhs).norm();
+  const Eigen::MatrixXd product =
+      transposed ? Eigen::MatrixXd(f.k_eq.transpose() * x) : Eigen::MatrixXd(f.k_eq * x);
+  const double residual = (product - rhs).norm();
   solution.relative_residual = residual / loads.norm();
   // The gate is the normwise backward error: steel on soft springs (the wheelset on its suspension) has
   // displacements ~1e5 times those of the rail per newton, so ‖K_eq X − B‖ / ‖B‖ alone sits at its round-off
   // floor ε ‖|K_eq| |X|‖ / ‖B‖ ~ 1e-9 there although the solve is sound.
-  const double backward = residual / (f.norm * x.norm() + rhs.norm());
+  const double backward = residual / ((transposed ? f.transposed_norm : f.norm) * x.norm() + rhs.norm());
   if (!(backward <= kMaxStaticBackwardError)) {
     throw NumericalError(log::cat("static solve: backward error ", backward, " (relative residual ",
                                   solution.relative_residual, ") at V = ", speed_,
@@ -211,8 +249,8 @@ StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model,
   }
   // Physical static flexibility, eq. 5.1 first term: K_eq⁻¹ B at the contact and output rows.
   StaticCorrection correction;
-  std::optional<StaticFlexibility> flexibility(std::in_place, fe, speed);
-  const StaticSolution solution = flexibility->solve(unit_columns(fe.dof_count(), fe.contact_dofs));
+  const StaticFlexibility flexibility(fe, speed);
+  const StaticSolution solution = flexibility.solve(unit_columns(fe.dof_count(), fe.contact_dofs));
   correction.static_solve_residual = solution.relative_residual;
   correction.full_contact = solution.displacements(fe.contact_dofs, Eigen::all);
   correction.full_output = solution.displacements(fe.output_dofs, Eigen::all);

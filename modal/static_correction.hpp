@@ -69,16 +69,20 @@ struct StaticSolution {
 // K_eq(V)⁻¹ by a sparse LU (UMFPACK) factorised once for every solve; with zero-frequency fields Φ₀ (the
 // wheelset's spin, a free body) the bordered system of eq. 5.5 (inertia relief: X M-orthogonal to Φ₀).
 // NumericalError if the matrix is singular or a solve's residual shows it nearly is.
-// `transposed`: K_eq(V)ᵀ's (the left residual fields of eq. 5.8; K_eq is non-symmetric for V Kcw ≠ 0).
 class StaticFlexibility {
  public:
-  StaticFlexibility(const FeModel& fe, double speed, bool transposed = false);
+  StaticFlexibility(const FeModel& fe, double speed);
   ~StaticFlexibility();
   StaticFlexibility(const StaticFlexibility&) = delete;
   StaticFlexibility& operator=(const StaticFlexibility&) = delete;
   StaticSolution solve(const Eigen::MatrixXd& loads) const;
+  // K_eq(V)ᵀ X = loads by the same LU (UMFPACK's transposed solve, eq. 5.20): the left residual fields of
+  // eq. 5.8 (K_eq is non-symmetric for V Kcw ≠ 0) without a second factorisation. relative_residual is
+  // ‖K_eqᵀ X − loads‖ / ‖loads‖.
+  StaticSolution solve_transposed(const Eigen::MatrixXd& loads) const;
 
  private:
+  StaticSolution solve_system(const Eigen::MatrixXd& loads, bool transposed) const;
   struct Factorisation;
   std::unique_ptr<Factorisation> factorisation_;
   double speed_;
