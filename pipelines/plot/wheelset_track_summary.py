@@ -114,7 +114,6 @@ def main():
     args = parser.parse_args()
     runs = {name: read_coupled(os.path.join(args.dir, name + ".coupled.h5")) for name in RUNS}
     reference, foh = runs["reference"], runs["foh"]
-    window = {name: window_of(run, reference, name) for name, run in runs.items()}
     if runs["exact"]["time"].size != foh["time"].size:
         raise SystemExit(f"exact: {runs['exact']['time'].size} samples, foh {foh['time'].size}")
     summary = {"wheelset_modes": int(foh["wheelset_modes"]), "rail_modes": int(foh["rail_modes"]),
@@ -125,7 +124,7 @@ def main():
                  for key in ["setup_seconds", "stepping_seconds", "steps", "contact_newton_iterations"]}
         entry.update({side: side_summary(run[side]) for side in SIDES})
         if name in ["foh", "newmark"]:  # the exact theory's run is another model: against FASTSIM's below
-            entry.update(discrepancies(run, reference, window[name], name))
+            entry.update(discrepancies(run, reference, window_of(run, reference, name), name))
         summary["schemes"][name] = entry
     summary["newmark_against_foh"] = discrepancies(runs["newmark"], foh, foh["time"].size, "newmark")
     summary["exact_against_fastsim"] = discrepancies(runs["exact"], foh, foh["time"].size, "exact")

@@ -51,8 +51,7 @@ TEST_F(MpiGroup, SameModesAsTheSerialTool) {
     EXPECT_EQ(parameters, serial_parameters);
     std::printf(
         "-np %d --ranks-per-slice 2: omega to %.2e (%.2f of the allowance; cluster means %.2e, %.2f), "
-        "largest "
-        "principal angle sine %.2e (%.2f of its bound), max rho %.2e (serial %.2e)\n",
+        "largest principal angle sine %.2e (%.2f of its bound), max rho %.2e (serial %.2e)\n",
         ranks, worst.omega, worst.omega_ratio, worst.mean, worst.mean_ratio, worst.sine, worst.sine_ratio,
         max_rho, serial_rho_.maxCoeff());
   }
