@@ -25,20 +25,22 @@ target_include_directories(railmodal_modal PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railmodal_modal PUBLIC railmodal_common railmodal_mesher
   PRIVATE railmodal::suitesparse railmodal::arpack OpenMP::OpenMP_CXX)
 
-# The shifted pencils' LDLᵀ (the only source that calls MUMPS), once per MUMPS build: the sequential one for
-# every executable, the MPI one (MPI_COMM_SELF per rank) for those whose RAILMODAL_MPI property is set.
-add_library(railmodal_shifted_pencil shifted_pencil.cpp)
-target_include_directories(railmodal_shifted_pencil PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(railmodal_shifted_pencil PUBLIC railmodal_common PRIVATE railmodal::mumps)
+# MUMPS's callers (the shifted pencils' LDLᵀ, the static stage's LU; the only sources that call MUMPS), once
+# per MUMPS build: the sequential one for every executable, the MPI one (MPI_COMM_SELF per rank, or a group's
+# communicator) for those whose RAILMODAL_MPI property is set.
+set(RAILMODAL_MUMPS_SOURCES mumps_instance.cpp shifted_pencil.cpp sparse_lu.cpp)
+add_library(railmodal_mumps ${RAILMODAL_MUMPS_SOURCES})
+target_include_directories(railmodal_mumps PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(railmodal_mumps PUBLIC railmodal_common PRIVATE railmodal::mumps)
 if(RAILMODAL_WITH_MPI)
-  add_library(railmodal_shifted_pencil_mpi shifted_pencil.cpp)
-  target_include_directories(railmodal_shifted_pencil_mpi PUBLIC ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(railmodal_shifted_pencil_mpi PRIVATE RAILMODAL_WITH_MPI)
-  target_link_libraries(railmodal_shifted_pencil_mpi PUBLIC railmodal_common PRIVATE railmodal::mumps_mpi)
+  add_library(railmodal_mumps_mpi ${RAILMODAL_MUMPS_SOURCES})
+  target_include_directories(railmodal_mumps_mpi PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(railmodal_mumps_mpi PRIVATE RAILMODAL_WITH_MPI)
+  target_link_libraries(railmodal_mumps_mpi PUBLIC railmodal_common PRIVATE railmodal::mumps_mpi)
   target_link_libraries(railmodal_modal INTERFACE
-    $<IF:$<BOOL:$<TARGET_PROPERTY:RAILMODAL_MPI>>,railmodal_shifted_pencil_mpi,railmodal_shifted_pencil>)
+    $<IF:$<BOOL:$<TARGET_PROPERTY:RAILMODAL_MPI>>,railmodal_mumps_mpi,railmodal_mumps>)
 else()
-  target_link_libraries(railmodal_modal INTERFACE railmodal_shifted_pencil)
+  target_link_libraries(railmodal_modal INTERFACE railmodal_mumps)
 endif()
 
 # Stage tools: mesh -> FE matrices -> base modes / reduced model -> static correction; closed-form reference.
@@ -51,9 +53,15 @@ endforeach()
 # railmodal-eigs on MPI (modal/mpi_slicing.*): the same source and options, slices and symmetry classes over
 # the ranks of `mpirun -np N build/bin/mpi/railmodal-eigs ...`.
 if(RAILMODAL_WITH_MPI)
-  add_executable(railmodal-eigs-mpi tools/railmodal-eigs.cpp mpi_slicing.cpp)
+  add_executable(railmodal-eigs-mpi tools/railmodal-eigs.cpp mpi_slicing.cpp mpi_session.cpp)
   set_target_properties(railmodal-eigs-mpi PROPERTIES OUTPUT_NAME railmodal-eigs RAILMODAL_MPI ON
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/mpi)
   target_compile_definitions(railmodal-eigs-mpi PRIVATE RAILMODAL_WITH_MPI)
   target_link_libraries(railmodal-eigs-mpi PRIVATE railmodal_modal MPI::MPI_CXX)
+  # railmodal-static on MPI: K_eq's LU over the ranks (docs/formulation.md eq. 5.21).
+  add_executable(railmodal-static-mpi tools/railmodal-static.cpp mpi_session.cpp)
+  set_target_properties(railmodal-static-mpi PROPERTIES OUTPUT_NAME railmodal-static RAILMODAL_MPI ON
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/mpi)
+  target_compile_definitions(railmodal-static-mpi PRIVATE RAILMODAL_WITH_MPI)
+  target_link_libraries(railmodal-static-mpi PRIVATE railmodal_modal MPI::MPI_CXX)
 endif()

@@ -1,11 +1,9 @@
 #include "modal/mpi_slicing.hpp"
 
-#include <cblas.h>
 #include <sys/resource.h>
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -17,7 +15,6 @@
 #include <numeric>
 #include <optional>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -42,34 +39,7 @@ constexpr double kBoundaryGap = 1e-4;
 // MPI counts are int: the modes travel in messages of at most 2^27 doubles (1 GiB).
 constexpr Index kMessageDoubles = Index{1} << 27;
 
-// Until `request` completes, without OpenMPI's busy polling of a blocking call: a waiting rank would take the
-// core of a rank still factorising (2 ranks on this 2-core machine).
-void wait_without_polling(MPI_Request& request, std::chrono::microseconds period) {
-  for (int done = 0;;) {
-    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-    if (done) return;
-    std::this_thread::sleep_for(period);
-  }
-}
-
-// Until every rank of the communicator has come here.
-void wait_for_all(MPI_Comm communicator) {
-  MPI_Request request;
-  MPI_Ibarrier(communicator, &request);
-  wait_without_polling(request, std::chrono::milliseconds(2));
-}
-
 struct SymmetryClass;
-
-// What a group's leader tells the group's other ranks to do (eq. 2.6o): build their part of a class's pencil,
-// make one of its collective calls, or stop.
-struct Command {
-  enum class Kind : int { open, factorize, solve, release, stop };
-  Kind kind = Kind::stop;
-  int symmetry_class = 0;
-  double sigma = 0.0;
-  std::int64_t columns = 0;
-};
 
 // The ranks of the job in groups of G consecutive ranks (eq. 2.6o), each group one worker of the plan: its
 // leader (the group's rank 0) takes part in the plan on the communicator of the leaders and runs the
@@ -80,11 +50,11 @@ class WorkerGroup {
     int rank = 0;
     MPI_Comm_rank(world, &rank);
     MPI_Comm_split(world, rank / size_, rank, &ranks_);
-    MPI_Comm_dup(ranks_, &commands_);  // the commands apart from MUMPS's own messages
+    commands_ = std::make_unique<CommandChannel>(ranks_);
     MPI_Comm_split(world, rank % size_ == 0 ? 0 : MPI_UNDEFINED, rank, &leaders_);
   }
   ~WorkerGroup() {
-    MPI_Comm_free(&commands_);
+    commands_.reset();
     MPI_Comm_free(&ranks_);
     if (leaders_ != MPI_COMM_NULL) MPI_Comm_free(&leaders_);
   }
@@ -96,44 +66,27 @@ class WorkerGroup {
   MPI_Comm leaders() const { return leaders_; }
   int size() const { return size_; }
 
-  // On the leader: the pencil K − σM of a class over the group's ranks, the others told to build theirs.
+  // On the leader: the pencil K − σM of a class over the group's ranks, the others told to build theirs. A
+  // leader has one pencil per class (both classes are counted in turn), and so has each of its followers.
   std::unique_ptr<ShiftedPencil> pencil(int symmetry_class, const Sparse& stiffness,
                                         const Sparse& mass) const {
     if (size_ == 1) return std::make_unique<ShiftedPencil>(stiffness, mass);  // MUMPS on MPI_COMM_SELF
-    broadcast({Command::Kind::open, symmetry_class, 0.0, 0});
-    return std::make_unique<ShiftedPencil>(stiffness, mass, pencil_group(0, symmetry_class));
+    commands_->broadcast({.kind = Command::Kind::open, .target = symmetry_class});
+    return std::make_unique<ShiftedPencil>(stiffness, mass,
+                                           commands_->mumps_group(ranks_, 0, symmetry_class));
   }
   // On the leader, its pencils released: the other ranks leave follow().
   void stop() const {
-    if (size_ > 1) broadcast({});
+    if (size_ > 1) commands_->broadcast({});
   }
   // On the other ranks: the leader's commands carried out on their parts of the class pencils (the same K and
   // M as the leader's), until it stops.
   void follow(const std::vector<SymmetryClass>& classes) const;
 
  private:
-  // From the leader to the group's ranks; a rank waiting for its next command sleeps in 0.2 ms steps (a
-  // solve on the test rail takes ~0.1 ms).
-  void broadcast(Command& command) const {
-    MPI_Request request;
-    MPI_Ibcast(&command, sizeof(Command), MPI_BYTE, 0, commands_, &request);
-    wait_without_polling(request, std::chrono::microseconds(200));
-  }
-  void broadcast(Command&& command) const { broadcast(command); }
-  // The group of the pencil of one class: a leader has one pencil per class (both classes are counted in
-  // turn), and so has each of its followers.
-  ShiftedPencil::Group pencil_group(int rank, int symmetry_class) const {
-    auto announce = [this, symmetry_class](ShiftedPencil::Call call, double sigma, Index columns) {
-      const Command::Kind kind = call == ShiftedPencil::Call::factorize ? Command::Kind::factorize
-                                 : call == ShiftedPencil::Call::solve   ? Command::Kind::solve
-                                                                        : Command::Kind::release;
-      broadcast({kind, symmetry_class, sigma, columns});
-    };
-    return {static_cast<int>(MPI_Comm_c2f(ranks_)), rank, size_, announce};
-  }
-
   int size_ = 1;
-  MPI_Comm ranks_ = MPI_COMM_NULL, commands_ = MPI_COMM_NULL, leaders_ = MPI_COMM_NULL;
+  MPI_Comm ranks_ = MPI_COMM_NULL, leaders_ = MPI_COMM_NULL;
+  std::unique_ptr<CommandChannel> commands_;
 };
 
 // One symmetry class (eq. 2.6i), or the whole model: its pencil, its inertia counts known on every rank,
@@ -159,24 +112,25 @@ void WorkerGroup::follow(const std::vector<SymmetryClass>& classes) const {
   MPI_Comm_rank(ranks_, &rank);
   std::vector<std::unique_ptr<ShiftedPencil>> pencils(classes.size());
   for (Command command;;) {
-    broadcast(command);
-    const int c = command.symmetry_class;
-    switch (command.kind) {
-      case Command::Kind::open:
-        pencils[c] =
-            std::make_unique<ShiftedPencil>(classes[c].stiffness, classes[c].mass, pencil_group(rank, c));
-        break;
-      case Command::Kind::factorize:
+    commands_->broadcast(command);
+    const int c = command.target;
+    if (command.kind == Command::Kind::stop) return;
+    if (command.kind == Command::Kind::open) {
+      pencils[c] = std::make_unique<ShiftedPencil>(classes[c].stiffness, classes[c].mass,
+                                                   commands_->mumps_group(ranks_, rank, c));
+      continue;
+    }
+    switch (command.call) {
+      case MumpsGroup::Call::factorize:
         pencils[c]->factorize(command.sigma);
         break;
-      case Command::Kind::solve:
+      case MumpsGroup::Call::solve:
+      case MumpsGroup::Call::solve_transposed:  // K − σM is symmetric: the same solve
         pencils[c]->solve(nullptr, command.columns);
         break;
-      case Command::Kind::release:
+      case MumpsGroup::Call::release:
         pencils[c].reset();
         break;
-      case Command::Kind::stop:
-        return;
     }
   }
 }
@@ -516,38 +470,6 @@ EigenPairs class_modes(SymmetryClass& symmetry_class, std::vector<Slice> slices,
 }
 
 }  // namespace
-
-Session::Session(int& argc, char**& argv) {
-  int provided = 0;
-  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-  MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  MPI_Comm node;
-  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node);
-  int ranks_on_node = 1;
-  MPI_Comm_size(node, &ranks_on_node);
-  MPI_Comm_free(&node);
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::max(1, cores / ranks_on_node);
-  blas_threads_ = openblas_get_num_threads(), eigen_threads_ = Eigen::nbThreads();
-  openblas_set_num_threads(std::min(threads, blas_threads_));
-  Eigen::setNbThreads(std::min(threads, eigen_threads_));
-}
-
-Session::~Session() {
-  wait_for_all(MPI_COMM_WORLD);
-  MPI_Finalize();
-}
-
-void Session::use_node_cores() const {
-  openblas_set_num_threads(blas_threads_);
-  Eigen::setNbThreads(eigen_threads_);
-}
-
-void Session::abort(int status) const {
-  MPI_Abort(MPI_COMM_WORLD, status);
-  std::abort();  // not reached: MPI_Abort ends the job
-}
 
 void require_groups(int ranks_per_slice, const Session& session) {
   if (!(ranks_per_slice >= 1) || session.size() % ranks_per_slice != 0) {

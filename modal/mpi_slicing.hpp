@@ -9,40 +9,14 @@
 // together with the distributed MUMPS; the modes are merged in ascending ω on rank 0.
 #pragma once
 
-#include <mpi.h>
-
 #include <optional>
 
 #include "modal/eigensolver.hpp"
 #include "modal/mirror_symmetry.hpp"
+#include "modal/mpi_session.hpp"
 #include "modal/slicing_eigensolver.hpp"
 
 namespace railmodal::modal::mpi {
-
-// MPI for a tool's main(): MPI_Init_thread, and OpenBLAS and Eigen on the cores of the node shared by its
-// ranks (MUMPS's fronts and the Lanczos's GEMMs on max(1, cores / ranks on the node) threads each); at the
-// end a barrier that waits without polling (a rank done early leaves its core to rank 0), then MPI_Finalize.
-class Session {
- public:
-  Session(int& argc, char**& argv);
-  ~Session();
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
-
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-  bool root() const { return rank_ == 0; }
-  // The tool's failure ends the job: MPI_Abort with its exit status (after the tool logged the error), so
-  // that no rank waits on it and no artifact is written.
-  [[noreturn]] void abort(int status) const;
-  // OpenBLAS and Eigen back on the threads they had before the ranks shared the node: rank 0 alone works on
-  // once the slices are gathered (merge, checks, projection, write), the others wait without polling.
-  void use_node_cores() const;
-
- private:
-  int rank_ = 0, size_ = 1;
-  int blas_threads_ = 1, eigen_threads_ = 1;  // before the ranks shared the node
-};
 
 // InputError unless the job's ranks are a whole number of groups of `ranks_per_slice` (eq. 2.6o).
 void require_groups(int ranks_per_slice, const Session& session);

@@ -10,26 +10,20 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
-#include <functional>
 #include <memory>
+
+#include "modal/mumps_group.hpp"
 
 namespace railmodal::modal {
 
 class ShiftedPencil {
  public:
-  // The calls that every rank of a group makes together (MUMPS's collective phases).
-  enum class Call { factorize, solve, release };
   // The ranks factorising one pencil together with the distributed MUMPS (docs/formulation.md eq. 2.6o;
   // modal/mpi_slicing.cpp): each rank constructs the pencil from the same K and M, keeps its share of the
   // entries (distributed input, ICNTL(18) = 3) and makes the same factorize and solve calls, the destructor
-  // included; the right-hand sides and solutions live on the group's rank 0, the leader (`x` is not read
-  // elsewhere), and so do M and the inertia count. `announce` runs on the leader before each collective
-  // call, so that the other ranks can be told to make it (σ for factorize, the columns for solve).
-  struct Group {
-    int communicator = 0;  // Fortran handle of the group's communicator (MPI_Comm_c2f)
-    int rank = 0, size = 1;
-    std::function<void(Call, double sigma, Eigen::Index columns)> announce;
-  };
+  // included; `x` of a solve is read on the leader only, and M and the inertia count live there.
+  using Group = MumpsGroup;
+  using Call = MumpsGroup::Call;
 
   // One symbolic analysis (fill-reducing ordering) of the common pattern of K and M: the pattern of
   // K − σM does not depend on σ. K and M symmetric, of one size.

@@ -1,6 +1,5 @@
 #include "modal/static_correction.hpp"
 
-#include <Eigen/UmfPackSupport>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -9,13 +8,15 @@
 #include "common/artifact.hpp"
 #include "common/error.hpp"
 #include "common/log.hpp"
+#include "modal/blas.hpp"
 #include "modal/eigensolver.hpp"
+#include "modal/sparse_lu.hpp"
 
 namespace railmodal::modal {
 
 namespace {
 
-// A normwise backward error this large means UMFPACK met a (nearly) singular K_eq, e.g. at or beyond the
+// A normwise backward error this large means the LU met a (nearly) singular K_eq, e.g. at or beyond the
 // critical speed of an undamped beam; a sound solve gives ~n ε ~ 1e-16.. 1e-13.
 constexpr double kMaxStaticBackwardError = 1e-11;
 
@@ -102,17 +103,20 @@ void add_residual_series(const FeModel& fe, const ReducedModel& model, double sp
                               fe.dof_count(), " DOFs and ", model.mode_count(), " modes"));
   const Eigen::MatrixXd phi_c_t = model.contact_rows.transpose();
   // The residual fields: the physical flexibility less the modes' (eq. 5.1 at every DOF). Their
-  // subtraction loses only what R₀'s does; a series in s of K_eq⁻¹ itself would lose (ω_m/ω_1)⁴.
-  const Eigen::MatrixXd right = static_displacements - shapes * modal.solve(phi_c_t);
+  // subtraction loses only what R₀'s does; a series in s of K_eq⁻¹ itself would lose (ω_m/ω_1)⁴. The
+  // products with the n x m shapes by OpenBLAS: Eigen's product copies (packs) all of them for each (paper
+  // rail, 2.5 GB: these lines took 21 s with Eigen's products, 7 s with OpenBLAS's, the solves included).
+  Eigen::MatrixXd right = static_displacements;
+  blas::subtract_product(right, shapes, modal.solve(phi_c_t));
   const SparseMatrix damping = equivalent_damping(fe, speed);
   const Eigen::MatrixXd damped = damping * right;
-  const Eigen::MatrixXd residual_of_damped =
-      flexibility.solve(damped).displacements - shapes * modal.solve(shapes.transpose() * damped);
+  Eigen::MatrixXd residual_of_damped = flexibility.solve(damped).displacements;
+  blas::subtract_product(residual_of_damped, shapes, modal.solve(blas::transposed_product(shapes, damped)));
   const SparseMatrix k_eq = equivalent_stiffness(fe, speed);
   Eigen::MatrixXd left = right;
   if (!symmetric_to_round_off(k_eq)) {
-    left = flexibility.solve_transposed(unit_columns(fe.dof_count(), fe.contact_dofs)).displacements -
-           shapes * modal.solve_transposed(phi_c_t);
+    left = flexibility.solve_transposed(unit_columns(fe.dof_count(), fe.contact_dofs)).displacements;
+    blas::subtract_product(left, shapes, modal.solve_transposed(phi_c_t));
   }
   // Ĝ K_eq Ĝ = Ĝ (eq. 5.9) holds for the true left fields only: a check of them and of the subtraction.
   const Eigen::MatrixXd stiffness_form = left.transpose() * (k_eq * right);
@@ -122,45 +126,26 @@ void add_residual_series(const FeModel& fe, const ReducedModel& model, double sp
       left.transpose() * (damping * residual_of_damped) - left.transpose() * (fe.M * right);
 }
 
-using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
-
-// Eigen's UMFPACK LU, with UMFPACK's solve of the transposed system by the same factors (eq. 5.20).
-class TransposableLU : public Eigen::UmfPackLU<LongMatrix> {
- public:
-  // x = Aᵀ⁻¹ b column by column; false if UMFPACK fails.
-  bool solve_transposed(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
-    x.resize(b.rows(), b.cols());
-    for (Eigen::Index j = 0; j < b.cols(); ++j) {
-      const SuiteSparse_long status = umfpack_dl_solve(
-          UMFPACK_At, mp_matrix.outerIndexPtr(), mp_matrix.innerIndexPtr(), mp_matrix.valuePtr(),
-          x.col(j).data(), b.col(j).data(), m_numeric, m_control.data(), m_umfpackInfo.data());
-      if (status != UMFPACK_OK) return false;
-    }
-    return true;
-  }
-};
-
 // ‖A‖∞ = ‖Aᵀ‖₁: the largest row sum of |a_ij|.
-double max_row_sum(const LongMatrix& a) {
+double max_row_sum(const SparseMatrix& a) {
   Eigen::VectorXd sums = Eigen::VectorXd::Zero(a.rows());
   for (Eigen::Index j = 0; j < a.outerSize(); ++j) {
-    for (LongMatrix::InnerIterator it(a, j); it; ++it) sums(it.row()) += std::abs(it.value());
+    for (SparseMatrix::InnerIterator it(a, j); it; ++it) sums(it.row()) += std::abs(it.value());
   }
   return sums.size() > 0 ? sums.maxCoeff() : 0.0;
 }
 
 }  // namespace
 
-// The stiffness and its LU; 64-bit indices (umfpack_dl): the LU of the paper rail's K_eq outgrows
-// umfpack_di's 32-bit workspace. UMFPACK keeps a reference to the matrix, which lives here with it.
+// The stiffness and its LU (MUMPS, eq. 5.21; the stiffness is kept for the solves' residuals).
 struct StaticFlexibility::Factorisation {
-  LongMatrix k_eq;
-  TransposableLU lu;
+  SparseMatrix k_eq;
+  std::unique_ptr<SparseLU> lu;
   Eigen::Index dofs = 0, fields = 0;
   double norm = 0.0, transposed_norm = 0.0;  // ‖K_eq‖₁, ‖K_eqᵀ‖₁ (bordered)
 };
 
-StaticFlexibility::StaticFlexibility(const FeModel& fe, double speed)
+StaticFlexibility::StaticFlexibility(const FeModel& fe, double speed, std::optional<MumpsGroup> group)
     : factorisation_(std::make_unique<Factorisation>()), speed_(speed) {
   // With zero-frequency fields Φ₀ (the spin, a free body's rigid motions) K_eq is singular at V = 0: the
   // elastic response to loads that the fields' inertia balances (inertia relief) is the solution of the
@@ -174,14 +159,18 @@ StaticFlexibility::StaticFlexibility(const FeModel& fe, double speed)
   f.dofs = fe.dof_count();
   f.fields = zero_fields.cols();
   f.norm = one_norm(k_eq);
-  f.k_eq = k_eq;
-  f.k_eq.makeCompressed();
-  f.transposed_norm = max_row_sum(f.k_eq);
-  f.lu.compute(f.k_eq);
-  if (f.lu.info() != Eigen::Success) {
-    throw NumericalError(log::cat("static solve: UMFPACK could not factorise K_eq at V = ", speed,
-                                  " m/s (singular stiffness, or out of memory)"));
+  f.transposed_norm = max_row_sum(k_eq);
+  f.k_eq = std::move(k_eq);
+  try {
+    f.lu = group ? std::make_unique<SparseLU>(f.k_eq, std::move(*group)) : std::make_unique<SparseLU>(f.k_eq);
+  } catch (const NumericalError& e) {
+    throw NumericalError(log::cat("static solve at V = ", speed, " m/s: ", e.what(),
+                                  " (a critical speed makes K_eq singular)"));
   }
+  const SparseLU::Cost cost = f.lu->cost();
+  log::info("static solve: LU of K_eq (", f.k_eq.rows(), " unknowns) in ", cost.seconds, " s, ", cost.entries,
+            " factor entries, ", cost.megabytes_total, " MB (", cost.megabytes_per_rank,
+            " MB on the largest rank)");
 }
 
 StaticFlexibility::~StaticFlexibility() = default;
@@ -203,14 +192,8 @@ StaticSolution StaticFlexibility::solve_system(const Eigen::MatrixXd& loads, boo
   }
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(f.dofs + f.fields, loads.cols());
   rhs.topRows(f.dofs) = loads;
-  Eigen::MatrixXd x;
-  if (transposed) {
-    if (!f.lu.solve_transposed(rhs, x))
-      throw NumericalError(
-          log::cat("static solve: UMFPACK's transposed solve failed at V = ", speed_, " m/s"));
-  } else {
-    x = f.lu.solve(rhs);
-  }
+  Eigen::MatrixXd x = rhs;
+  f.lu->solve(x.data(), x.cols(), transposed);
   solution.displacements = x.topRows(f.dofs);
   const Eigen::MatrixXd product =
       transposed ? Eigen::MatrixXd(f.k_eq.transpose() * x) : Eigen::MatrixXd(f.k_eq * x);
@@ -233,7 +216,7 @@ StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen
 }
 
 StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed,
-                                   const Eigen::MatrixXd* shapes) {
+                                   const Eigen::MatrixXd* shapes, std::optional<MumpsGroup> group) {
   if (fe.contact_dofs != model.contact_dofs || fe.output_dofs != model.output_dofs) {
     throw InputError(
         "static correction: the FE model and the modes disagree on the contact/output DOFs "
@@ -249,7 +232,7 @@ StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model,
   }
   // Physical static flexibility, eq. 5.1 first term: K_eq⁻¹ B at the contact and output rows.
   StaticCorrection correction;
-  const StaticFlexibility flexibility(fe, speed);
+  const StaticFlexibility flexibility(fe, speed, std::move(group));
   const StaticSolution solution = flexibility.solve(unit_columns(fe.dof_count(), fe.contact_dofs));
   correction.static_solve_residual = solution.relative_residual;
   correction.full_contact = solution.displacements(fe.contact_dofs, Eigen::all);

@@ -14,8 +14,10 @@
 #include <Eigen/Dense>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "modal/fe_model.hpp"
+#include "modal/mumps_group.hpp"
 #include "modal/reduced_model.hpp"
 
 namespace railmodal::io {
@@ -66,17 +68,18 @@ struct StaticSolution {
   Eigen::MatrixXd displacements;   // X = K_eq(V)⁻¹ loads (n_dofs x loads.cols())
   double relative_residual = 0.0;  // ‖K_eq X − loads‖ / ‖loads‖ (Frobenius)
 };
-// K_eq(V)⁻¹ by a sparse LU (UMFPACK) factorised once for every solve; with zero-frequency fields Φ₀ (the
-// wheelset's spin, a free body) the bordered system of eq. 5.5 (inertia relief: X M-orthogonal to Φ₀).
-// NumericalError if the matrix is singular or a solve's residual shows it nearly is.
+// K_eq(V)⁻¹ by a sparse LU (MUMPS, modal/sparse_lu.hpp) factorised once for every solve; with zero-frequency
+// fields Φ₀ (the wheelset's spin, a free body) the bordered system of eq. 5.5 (inertia relief: X
+// M-orthogonal to Φ₀). With `group` (the MPI build) the LU is spread over its ranks (eq. 5.21), the solves
+// made on its leader. NumericalError if the matrix is singular or a solve's residual shows it nearly is.
 class StaticFlexibility {
  public:
-  StaticFlexibility(const FeModel& fe, double speed);
+  StaticFlexibility(const FeModel& fe, double speed, std::optional<MumpsGroup> group = std::nullopt);
   ~StaticFlexibility();
   StaticFlexibility(const StaticFlexibility&) = delete;
   StaticFlexibility& operator=(const StaticFlexibility&) = delete;
   StaticSolution solve(const Eigen::MatrixXd& loads) const;
-  // K_eq(V)ᵀ X = loads by the same LU (UMFPACK's transposed solve, eq. 5.20): the left residual fields of
+  // K_eq(V)ᵀ X = loads by the same LU (its transposed solve, eq. 5.20): the left residual fields of
   // eq. 5.8 (K_eq is non-symmetric for V Kcw ≠ 0) without a second factorisation. relative_residual is
   // ‖K_eqᵀ X − loads‖ / ‖loads‖.
   StaticSolution solve_transposed(const Eigen::MatrixXd& loads) const;
@@ -92,9 +95,11 @@ StaticSolution static_displacements(const FeModel& fe, double speed, const Eigen
 // R of eq. 5.1 for the modes of `model` (already truncated to m), both terms bordered by the zero-frequency
 // fields where there are any (eq. 5.5); with `shapes` (the same m modes' Φ, dofs x m) its series (eqs.
 // 5.7–5.8) too. The loaded DOFs are model.contact_dofs, which must be the FE model's; the rigid-body modes
-// kept must be the FE model's zero-frequency fields (InputError otherwise).
+// kept must be the FE model's zero-frequency fields (InputError otherwise). K_eq's LU over `group`'s ranks
+// where one is given (eq. 5.21).
 StaticCorrection static_correction(const FeModel& fe, const ReducedModel& model, double speed,
-                                   const Eigen::MatrixXd* shapes = nullptr);
+                                   const Eigen::MatrixXd* shapes = nullptr,
+                                   std::optional<MumpsGroup> group = std::nullopt);
 
 // R for the modes of `model` (the first m of those the correction was made with, or any other m of the
 // same FE model) from the physical flexibility (K_eq⁻¹B)_c,o the correction carries, which does not

@@ -53,6 +53,12 @@ if(RAILMODAL_WITH_MPI)
   railmodal_add_test(mpi_group_test SOURCES mpi_group_test.cpp LIBS railmodal_modal)
   target_compile_definitions(mpi_group_test PRIVATE RAILMODAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(mpi_group_test railmodal-mesh-rail railmodal-assemble railmodal-eigs railmodal-eigs-mpi)
+  # The static stage on MPI (K_eq's LU over the ranks, eq. 5.21): -np 1, 2 and 3 against the serial tool, and
+  # a failure on rank 0 while the others wait.
+  railmodal_add_test(mpi_static_test SOURCES mpi_static_test.cpp LIBS railmodal_modal)
+  target_compile_definitions(mpi_static_test PRIVATE RAILMODAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_static_test railmodal-mesh-rail railmodal-assemble railmodal-eigs railmodal-static
+    railmodal-static-mpi)
 else()
-  message(STATUS "railmodal: mpi_eigs_test and mpi_group_test skipped (no MPI or no MPI MUMPS)")
+  message(STATUS "railmodal: mpi_eigs_test, mpi_group_test and mpi_static_test skipped (no MPI or no MPI MUMPS)")
 endif()

@@ -1,7 +1,8 @@
-// What the tests of railmodal-eigs on MPI share (tests/modal/mpi_eigs_test.cpp, mpi_group_test.cpp): the
-// mirror-symmetric UIC60 test rail (2 m, 1896 DOFs; 120 modes in slices of 15: four or five slices per
-// class) and the serial tool's modes of it, mpirun of build/bin/mpi/railmodal-eigs with the same options,
-// and the comparison of two runs' modes per cluster of (near-)degenerate ω (the cyclic rail's exact pairs).
+// What the tests of the modal stage on MPI share (tests/modal/mpi_eigs_test.cpp, mpi_group_test.cpp,
+// mpi_static_test.cpp): the mirror-symmetric UIC60 test rail (2 m, 1896 DOFs; 120 modes in slices of 15: four
+// or five slices per class) and the serial tool's modes of it, mpirun of an MPI tool (build/bin/mpi/…) with
+// the serial tool's options, and the comparison of two runs' modes per cluster of (near-)degenerate ω (the
+// cyclic rail's exact pairs).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -146,10 +147,10 @@ class MpiEigsTest : public railmodal::testing::ScratchDirTest {
     return r.status;
   }
   void require(const std::string& command) { ASSERT_EQ(run(command), 0) << command << "\n" << last_errors_; }
-  // mpirun of the MPI tool, quiet unless asked for its log.
-  static std::string mpirun(int ranks, bool quiet = true) {
+  // mpirun of an MPI tool (build/bin/mpi/<tool>), quiet unless asked for its log.
+  static std::string mpirun(int ranks, bool quiet = true, const std::string& tool = "railmodal-eigs") {
     return std::string(RAILMODAL_MPIEXEC) + " --allow-run-as-root --oversubscribe -np " +
-           std::to_string(ranks) + " " + railmodal::testing::tool("mpi/railmodal-eigs") +
+           std::to_string(ranks) + " " + railmodal::testing::tool("mpi/" + tool) +
            (quiet ? " --quiet " : " ");
   }
   std::string path(const std::string& name) const { return file(name).string(); }
