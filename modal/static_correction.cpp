@@ -112,7 +112,7 @@ void add_residual_series(const FeModel& fe, const ReducedModel& model, double sp
   const Eigen::MatrixXd damped = damping * right;
   Eigen::MatrixXd residual_of_damped = flexibility.solve(damped).displacements;
   blas::subtract_product(residual_of_damped, shapes, modal.solve(blas::transposed_product(shapes, damped)));
-  const SparseMatrix k_eq = equivalent_stiffness(fe, speed);
+  const SparseMatrix k_eq = flexibility.stiffness().topLeftCorner(fe.dof_count(), fe.dof_count());
   Eigen::MatrixXd left = right;
   if (!symmetric_to_round_off(k_eq)) {
     left = flexibility.solve_transposed(unit_columns(fe.dof_count(), fe.contact_dofs)).displacements;
@@ -174,6 +174,10 @@ StaticFlexibility::StaticFlexibility(const FeModel& fe, double speed, std::optio
 }
 
 StaticFlexibility::~StaticFlexibility() = default;
+
+const SparseMatrix& StaticFlexibility::stiffness() const {
+  return factorisation_->k_eq;
+}
 
 StaticSolution StaticFlexibility::solve(const Eigen::MatrixXd& loads) const {
   return solve_system(loads, false);

@@ -83,6 +83,9 @@ class StaticFlexibility {
   // eq. 5.8 (K_eq is non-symmetric for V Kcw ≠ 0) without a second factorisation. relative_residual is
   // ‖K_eqᵀ X − loads‖ / ‖loads‖.
   StaticSolution solve_transposed(const Eigen::MatrixXd& loads) const;
+  // The factorised K_eq(V), bordered by M Φ₀ where there are zero-frequency fields (its first n rows and
+  // columns K_eq itself).
+  const SparseMatrix& stiffness() const;
 
  private:
   StaticSolution solve_system(const Eigen::MatrixXd& loads, bool transposed) const;
