@@ -53,7 +53,7 @@ endforeach()
 # railmodal-eigs on MPI (modal/mpi_slicing.*): the same source and options, slices and symmetry classes over
 # the ranks of `mpirun -np N build/bin/mpi/railmodal-eigs ...`.
 if(RAILMODAL_WITH_MPI)
-  add_executable(railmodal-eigs-mpi tools/railmodal-eigs.cpp mpi_slicing.cpp mpi_session.cpp)
+  add_executable(railmodal-eigs-mpi tools/railmodal-eigs.cpp mpi_slicing.cpp mpi_row_blocks.cpp mpi_session.cpp)
   set_target_properties(railmodal-eigs-mpi PROPERTIES OUTPUT_NAME railmodal-eigs RAILMODAL_MPI ON
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/mpi)
   target_compile_definitions(railmodal-eigs-mpi PRIVATE RAILMODAL_WITH_MPI)

@@ -47,22 +47,38 @@ void require_symmetric(const Eigen::SparseMatrix<double>& a, const char* solver,
   }
 }
 
-namespace {
-
 using Sparse = Eigen::SparseMatrix<double>;
-using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-constexpr Eigen::Index kChunk = 64;  // columns of Φ per pass over a sparse matrix (80 MB for the paper rail)
 
-enum class Symmetry { general, symmetric, skew };
-
-// Aᵀ = A or Aᵀ = −A to round-off (the threshold of require_symmetric).
-Symmetry symmetry_of(const Sparse& a) {
+std::array<double, 3> symmetry_norms(const Sparse& a, Eigen::Index first, Eigen::Index count) {
   const Sparse at = a.transpose();
-  const double round_off = 1e-12 * one_norm(a);
-  if (one_norm(a - at) <= round_off) return Symmetry::symmetric;
-  if (one_norm(a + at) <= round_off) return Symmetry::skew;
+  const Sparse difference = a - at, sum = a + at;
+  std::array<double, 3> norms{0.0, 0.0, 0.0};
+  for (Eigen::Index j = first; j < first + count; ++j) {
+    for (const auto& [matrix, norm] :
+         {std::pair{&a, &norms[0]}, std::pair{&difference, &norms[1]}, std::pair{&sum, &norms[2]}}) {
+      double column = 0.0;
+      for (Sparse::InnerIterator it(*matrix, j); it; ++it) column += std::abs(it.value());
+      *norm = std::max(*norm, column);
+    }
+  }
+  return norms;
+}
+
+Symmetry symmetry_of(const std::array<double, 3>& norms) {
+  const double round_off = 1e-12 * norms[0];
+  if (norms[1] <= round_off) return Symmetry::symmetric;
+  if (norms[2] <= round_off) return Symmetry::skew;
   return Symmetry::general;
 }
+
+Symmetry symmetry_of(const Sparse& a) {
+  return symmetry_of(symmetry_norms(a, 0, a.cols()));
+}
+
+namespace {
+
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+constexpr Eigen::Index kChunk = 64;  // columns of Φ per pass over a sparse matrix (80 MB for the paper rail)
 
 // Y = A X, X and Y row-major (Y's storage reused when its size fits: no fresh pages per chunk, which cost
 // more than the product on this machine): for Aᵀ = ±A, A's CSC arrays read as CSR are ±A, whose product
@@ -127,8 +143,8 @@ struct ChunkBuffers {
 // `quadrature`'s rows of Φ with its weights (all rows, weight 1, when empty); the lower triangle from the
 // upper one for a symmetric or skew A.
 Eigen::MatrixXd project_chunked(const Sparse& a, const Eigen::MatrixXd& phi,
-                                const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature) {
-  const Symmetry symmetry = symmetry_of(a);
+                                const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature,
+                                Symmetry symmetry) {
   std::vector<Eigen::Index> columns = modes;
   if (columns.empty()) {
     columns.resize(phi.cols());
@@ -227,7 +243,8 @@ Eigen::MatrixXd symmetric_times(const Sparse& a, const Eigen::Ref<const Eigen::M
 }
 
 void m_orthonormalise_ascending(const Sparse& mass, Eigen::MatrixXd& phi) {
-  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> cholesky(project_chunked(mass, phi, {}, {}));
+  const Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> cholesky(
+      project_chunked(mass, phi, {}, {}, symmetry_of(mass)));
   if (cholesky.info() != Eigen::Success) {
     throw NumericalError("M-orthonormalisation: the modes are linearly dependent (Gram matrix not definite)");
   }
@@ -240,6 +257,12 @@ Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi) {
 
 Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi,
                                const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature) {
+  return project_sparse(a, phi, modes, quadrature, symmetry_of(a));
+}
+
+Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi,
+                               const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature,
+                               Symmetry symmetry) {
   std::vector<bool> used(a.rows(), false);
   for (Eigen::Index j = 0; j < a.outerSize(); ++j) {
     for (Sparse::InnerIterator it(a, j); it; ++it) {
@@ -250,7 +273,9 @@ Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi,
   for (Eigen::Index i = 0; i < a.rows(); ++i) {
     if (used[i]) position[i] = static_cast<Eigen::Index>(dofs.size()), dofs.push_back(i);
   }
-  if (static_cast<Eigen::Index>(dofs.size()) == a.rows()) return project_chunked(a, phi, modes, quadrature);
+  if (static_cast<Eigen::Index>(dofs.size()) == a.rows()) {
+    return project_chunked(a, phi, modes, quadrature, symmetry);
+  }
   // A = Sᵀ A_s S with S the selection of the DOFs A touches: ΦᵀAΦ = (SΦ)ᵀ A_s (SΦ), the quadrature's
   // rows among them.
   const Sparse selection = row_selection(dofs, {}, a.rows());
@@ -265,14 +290,9 @@ Eigen::MatrixXd project_sparse(const Sparse& a, const Eigen::MatrixXd& phi,
     const Eigen::Index m = modes.empty() ? phi.cols() : static_cast<Eigen::Index>(modes.size());
     return Eigen::MatrixXd::Zero(m, m);
   }
-  return project_chunked(restricted, phi(dofs, Eigen::all), modes, on_used);
+  return project_chunked(restricted, phi(dofs, Eigen::all), modes, on_used, symmetry);
 }
 
-namespace {
-
-// M R̂ for an M-orthonormal basis R̂ of the span of the rigid-body fields R (eq. 2.7c): R̂ = R V D^(−1/2)
-// from the eigen-decomposition RᵀMR = V D Vᵀ, directions with d ≤ 1e-12 d_max dropped (fields dependent
-// on a degenerate mesh). n x 0 without fields.
 Eigen::MatrixXd mass_times_rigid_basis(const Sparse& mass, const Eigen::MatrixXd& fields) {
   if (fields.cols() == 0) return Eigen::MatrixXd(mass.rows(), 0);
   const Eigen::MatrixXd mass_fields = symmetric_times(mass, fields);
@@ -286,6 +306,8 @@ Eigen::MatrixXd mass_times_rigid_basis(const Sparse& mass, const Eigen::MatrixXd
   return mass_fields * scale.leftCols(kept);
 }
 
+namespace {
+
 // β = ‖K φ‖ / (‖K‖₁ ‖φ‖) (eq. 2.7b) of the columns of φ.
 Eigen::VectorXd null_backward_errors(const Sparse& stiffness, const Eigen::MatrixXd& phi) {
   const Eigen::MatrixXd k_phi = symmetric_times(stiffness, phi);
@@ -295,10 +317,26 @@ Eigen::VectorXd null_backward_errors(const Sparse& stiffness, const Eigen::Matri
 
 }  // namespace
 
-ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
-                         const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes,
+QualityRows whole_model_rows(const Sparse& stiffness, const Sparse& mass,
+                             const Eigen::MatrixXd& rigid_fields) {
+  return {0,
+          stiffness.rows(),
+          one_norm(stiffness),
+          one_norm(mass),
+          symmetry_of(stiffness),
+          symmetry_of(mass),
+          mass_times_rigid_basis(mass, rigid_fields),
+          {}};
+}
+
+ModeQuality mode_quality(const Sparse& stiffness, const Sparse& mass, const EigenPairs& modes,
                          const Eigen::MatrixXd& rigid_fields) {
-  const double k_norm = one_norm(stiffness), m_norm = one_norm(mass);
+  return mode_quality(stiffness, mass, modes, whole_model_rows(stiffness, mass, rigid_fields));
+}
+
+ModeQuality mode_quality(const Sparse& stiffness, const Sparse& mass, const EigenPairs& modes,
+                         const QualityRows& rows) {
+  const double k_norm = rows.stiffness_norm, m_norm = rows.mass_norm;
   ModeQuality quality;
   quality.zero_eigenvalue_limit = kZeroEigenvalue * k_norm / m_norm;
   const Eigen::Index m = modes.omega.size();
@@ -308,12 +346,17 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
   quality.round_off_floor.resize(m);
   quality.zero_backward_error.resize(m);
   quality.rigid_content.resize(m);
-  const Symmetry k_symmetry = symmetry_of(stiffness), m_symmetry = symmetry_of(mass);
+  const Symmetry k_symmetry = rows.stiffness_symmetry, m_symmetry = rows.mass_symmetry;
   // A rigid-body mode with K φ = 0 exactly: no digits to lose, nothing to compare.
   const double inf = std::numeric_limits<double>::infinity();
-  const Eigen::MatrixXd mass_rigid = mass_times_rigid_basis(mass, rigid_fields);  // M R̂ (eq. 2.7c)
+  const Eigen::MatrixXd& mass_rigid = rows.mass_rigid;  // M R̂ (eq. 2.7c)
   const bool fused = k_symmetry == Symmetry::symmetric && stiffness.isCompressed();
   const Sparse k_magnitude = fused ? Sparse() : Sparse(stiffness.cwiseAbs());
+  auto sum_over_ranks = [&](double* sums, Eigen::Index size) {
+    if (rows.sum_over_ranks) rows.sum_over_ranks(sums, size);
+  };
+  const Eigen::Index first = rows.begin, count = rows.count;
+  const auto own_shapes = modes.shapes.middleRows(first, count);
   ChunkBuffers chunk, magnitude, mass_chunk;
   for (Eigen::Index begin = 0; begin < m; begin += kChunk) {
     const Eigen::Index width = std::min(kChunk, m - begin);
@@ -327,19 +370,21 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
     }
     times(mass, m_symmetry, chunk.phi, mass_chunk.a_phi);
     const RowMajorMatrix &k_phi = chunk.a_phi, &m_phi = mass_chunk.a_phi;
-    // Squared norms of the chunk's columns, row by row (contiguous in the row-major chunks).
+    // Squared norms of the chunk's columns, row by row (contiguous in the row-major chunks): residual,
+    // response, its magnitude, φ and φᵀMφ.
     const Eigen::ArrayXd lambda = modes.omega.segment(begin, width).array().square();
-    Eigen::ArrayXd residual = Eigen::ArrayXd::Zero(width), response = residual, magnitude_response = residual,
-                   norm = residual, mass_norm = residual;
-    for (Eigen::Index i = 0; i < k_phi.rows(); ++i) {
-      residual += (k_phi.row(i).array().transpose() - lambda * m_phi.row(i).array().transpose()).square();
-      response += k_phi.row(i).array().transpose().square();
-      magnitude_response += magnitude.a_phi.row(i).array().transpose().square();
-      norm += chunk.phi.row(i).array().transpose().square();
-      mass_norm += chunk.phi.row(i).array().transpose() * m_phi.row(i).array().transpose();
+    Eigen::ArrayXXd sums = Eigen::ArrayXXd::Zero(width, 5);
+    for (Eigen::Index i = first; i < first + count; ++i) {
+      sums.col(0) += (k_phi.row(i).array().transpose() - lambda * m_phi.row(i).array().transpose()).square();
+      sums.col(1) += k_phi.row(i).array().transpose().square();
+      sums.col(2) += magnitude.a_phi.row(i).array().transpose().square();
+      sums.col(3) += chunk.phi.row(i).array().transpose().square();
+      sums.col(4) += chunk.phi.row(i).array().transpose() * m_phi.row(i).array().transpose();
     }
-    residual = residual.sqrt(), response = response.sqrt(), norm = norm.sqrt();
-    magnitude_response = magnitude_response.sqrt();
+    sum_over_ranks(sums.data(), sums.size());
+    const Eigen::ArrayXd residual = sums.col(0).sqrt(), response = sums.col(1).sqrt(),
+                         magnitude_response = sums.col(2).sqrt(), norm = sums.col(3).sqrt(),
+                         mass_norm = sums.col(4);
     for (Eigen::Index j = 0; j < width; ++j) {
       quality.backward_error(begin + j) = residual(j) / ((k_norm + lambda(j) * m_norm) * norm(j));
       quality.relative_residual(begin + j) =
@@ -353,14 +398,16 @@ ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
     if (mass_rigid.cols() == 0) {
       quality.rigid_content.segment(begin, width).setConstant(std::numeric_limits<double>::quiet_NaN());
     } else {
-      const Eigen::MatrixXd overlap = mass_rigid.transpose() * modes.shapes.middleCols(begin, width);
+      Eigen::MatrixXd overlap = mass_rigid.transpose() * own_shapes.middleCols(begin, width);
+      sum_over_ranks(overlap.data(), overlap.size());
       quality.rigid_content.segment(begin, width) =
           overlap.colwise().squaredNorm().transpose().array() / mass_norm;
     }
     // ΦᵀMΦ − I on the chunk's columns (OpenBLAS GEMM), above the diagonal only when M is symmetric.
-    const Eigen::Index rows = m_symmetry == Symmetry::general ? m : begin + width;
-    mass_chunk.a_phi_columns = m_phi;
-    Eigen::MatrixXd gram = blas::transposed_product(modes.shapes.leftCols(rows), mass_chunk.a_phi_columns);
+    const Eigen::Index gram_rows = m_symmetry == Symmetry::general ? m : begin + width;
+    mass_chunk.a_phi_columns = m_phi.middleRows(first, count);
+    Eigen::MatrixXd gram = blas::transposed_product(own_shapes.leftCols(gram_rows), mass_chunk.a_phi_columns);
+    sum_over_ranks(gram.data(), gram.size());
     gram.block(begin, 0, width, width).diagonal().array() -= 1.0;
     // A NaN, once seen, is the error (std::max would drop it).
     const double chunk_error = gram.cwiseAbs().maxCoeff<Eigen::PropagateNaN>();

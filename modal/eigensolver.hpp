@@ -7,7 +7,9 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -63,6 +65,16 @@ class DenseEigensolver final : public SymmetricEigensolver {
 double one_norm(const Eigen::SparseMatrix<double>& a);
 void require_symmetric(const Eigen::SparseMatrix<double>& a, const char* solver, const char* name);
 
+// Aᵀ = A or Aᵀ = −A to round-off (1e-12 ‖A‖₁, the threshold of require_symmetric), or neither.
+enum class Symmetry { general, symmetric, skew };
+Symmetry symmetry_of(const Eigen::SparseMatrix<double>& a);
+// The largest column sums of |A|, |A − Aᵀ| and |A + Aᵀ| over the columns [first, first + count) of A (all of
+// them: the three 1-norms), and the symmetry they show: a rank's columns (modal/mpi_row_blocks.hpp) give the
+// whole matrix's as the largest over the ranks.
+std::array<double, 3> symmetry_norms(const Eigen::SparseMatrix<double>& a, Eigen::Index first,
+                                     Eigen::Index count);
+Symmetry symmetry_of(const std::array<double, 3>& norms);
+
 // A X for a symmetric sparse A, in one pass over A for all columns of X: X row-major, so that each entry
 // of A updates a contiguous row (the column-major product streams A once per column), and A's CSC
 // arrays read as CSR (Aᵀ = A) let Eigen's OpenMP product split the rows between threads, no copy of A.
@@ -92,6 +104,18 @@ struct DofQuadrature {
 // DOFs, weight 1, when empty): the projection on one mirror class by its representative DOFs (eq. 2.7e).
 Eigen::MatrixXd project_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& phi,
                                const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature);
+// Φ_Jᵀ A Φ_J of a set of modes Φ (project_sparse's other arguments): on one process project_sparse with Φ,
+// over MPI the sums of each rank's rows added up (modal/mpi_row_blocks.hpp).
+using SparseProjection =
+    std::function<Eigen::MatrixXd(const Eigen::SparseMatrix<double>& a,
+                                  const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature)>;
+
+// The same with A's symmetry given: `a` the principal submatrix of the whole A on a rank's rows and their
+// neighbours (modal/mpi_row_blocks.hpp), whose partial sum over its rows has the whole matrix's symmetry
+// only once summed over the ranks.
+Eigen::MatrixXd project_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& phi,
+                               const std::vector<Eigen::Index>& modes, const DofQuadrature& quadrature,
+                               Symmetry symmetry);
 
 // Accuracy of computed modes, measured independently of the solver (eq. 2.7a): per mode the backward error
 // η = ‖K φ − ω² M φ‖ / ((‖K‖ + ω² ‖M‖) ‖φ‖) (1-norms of the matrices, 2-norms of the vectors), the
@@ -122,11 +146,36 @@ inline constexpr double kZeroEigenvalue = 1e-10;
 inline constexpr double kZeroBackwardError = 1e-10;
 inline constexpr double kRigidContentDefect = 1e-6;
 
+// M R̂ for an M-orthonormal basis R̂ of the span of the rigid-body fields R (eq. 2.7c): R̂ = R V D^(−1/2)
+// from the eigen-decomposition RᵀMR = V D Vᵀ, directions with d ≤ 1e-12 d_max dropped (fields dependent
+// on a degenerate mesh). n x 0 without fields.
+Eigen::MatrixXd mass_times_rigid_basis(const Eigen::SparseMatrix<double>& mass,
+                                       const Eigen::MatrixXd& fields);
+
+// The rows of the model whose terms one process sums in mode_quality's norms and M-inner products: all of
+// them (whole_model_rows), or a rank's share over MPI (modal/mpi_row_blocks.hpp), where K, M and Φ are the
+// principal submatrices and rows of a rank's rows [begin, begin + count) and their neighbours, and each
+// partial sum is summed over the ranks. The norms ‖K‖₁, ‖M‖₁, the symmetries and M R̂ (its rows [begin,
+// begin + count)) are the whole model's.
+struct QualityRows {
+  Eigen::Index begin = 0, count = 0;
+  double stiffness_norm = 0.0, mass_norm = 0.0;
+  Symmetry stiffness_symmetry = Symmetry::general, mass_symmetry = Symmetry::general;
+  Eigen::MatrixXd mass_rigid;
+  std::function<void(double* sums, Eigen::Index size)> sum_over_ranks;  // none: one process
+};
+QualityRows whole_model_rows(const Eigen::SparseMatrix<double>& stiffness,
+                             const Eigen::SparseMatrix<double>& mass, const Eigen::MatrixXd& rigid_fields);
+
 // `rigid_fields`: the rigid-body fields of the model's nodes (n x k, rigid_body_fields in fe_model.hpp), or
 // none (n x 0: c is NaN and no zero mode can be classified rigid).
 ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
                          const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes,
                          const Eigen::MatrixXd& rigid_fields = Eigen::MatrixXd());
+// The same over the rows `rows` (every process of a job calls it with its own).
+ModeQuality mode_quality(const Eigen::SparseMatrix<double>& stiffness,
+                         const Eigen::SparseMatrix<double>& mass, const EigenPairs& modes,
+                         const QualityRows& rows);
 
 // A solver returns any M-orthonormal basis of the zero-frequency modes (eq. 2.7d); where they are more
 // than the rigid-body motions (a free body with a mechanism, two unconnected bodies) its modes mix the two

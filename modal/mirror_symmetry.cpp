@@ -196,23 +196,23 @@ DofQuadrature class_quadrature(const MirrorMap& mirror) {
   return quadrature;
 }
 
-Eigen::MatrixXd project_by_class(const Eigen::SparseMatrix<double>& x, const Eigen::MatrixXd& phi,
-                                 const Eigen::VectorXi& parity, const MirrorMap& mirror,
-                                 const std::string& what) {
+Eigen::MatrixXd project_by_class(const Eigen::SparseMatrix<double>& x, const Eigen::VectorXi& parity,
+                                 const MirrorMap& mirror, const std::string& what,
+                                 const SparseProjection& projection) {
   if (const double asymmetry = mirror_asymmetry(x, mirror); !(asymmetry <= kProjectedMirrorInvariance)) {
     throw NumericalError(log::cat("projection: ", what,
                                   " does not commute with the reflection (max |RXR - X| / ",
                                   "max |X| = ", asymmetry, "), so it would couple the even and odd modes"));
   }
   const DofQuadrature quadrature = class_quadrature(mirror);
-  Eigen::MatrixXd projected = Eigen::MatrixXd::Zero(phi.cols(), phi.cols());
+  Eigen::MatrixXd projected = Eigen::MatrixXd::Zero(parity.size(), parity.size());
   for (const int sign : {1, -1}) {
     std::vector<Eigen::Index> modes;
     for (Eigen::Index j = 0; j < parity.size(); ++j) {
       if (parity(j) == sign) modes.push_back(j);
     }
     if (modes.empty()) continue;
-    projected(modes, modes) = project_sparse(x, phi, modes, quadrature);
+    projected(modes, modes) = projection(x, modes, quadrature);
   }
   return projected;
 }

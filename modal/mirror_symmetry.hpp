@@ -58,11 +58,11 @@ DofQuadrature class_quadrature(const MirrorMap& mirror);
 
 // ΦᵀXΦ for the modes of a mirror split (`parity` +1 or −1 per mode, mode_parities) and an X that commutes
 // with the reflection (eq. 2.7e): each class's block over class_quadrature's DOFs, the blocks between the
-// classes exactly zero (X φ keeps φ's parity). NumericalError naming `what` when X does not commute with R
-// (mirror_asymmetry above kProjectedMirrorInvariance).
-Eigen::MatrixXd project_by_class(const Eigen::SparseMatrix<double>& x, const Eigen::MatrixXd& phi,
-                                 const Eigen::VectorXi& parity, const MirrorMap& mirror,
-                                 const std::string& what);
+// classes exactly zero (X φ keeps φ's parity), each block by `projection` of the modes. NumericalError naming
+// `what` when X does not commute with R (mirror_asymmetry above kProjectedMirrorInvariance).
+Eigen::MatrixXd project_by_class(const Eigen::SparseMatrix<double>& x, const Eigen::VectorXi& parity,
+                                 const MirrorMap& mirror, const std::string& what,
+                                 const SparseProjection& projection);
 
 // Orthonormal basis T (n x n_c, sparse) of one class: (e_i + π s_i e_p(i))/√2 for each pair i < p(i) (π = ±1
 // the parity), and e_i for a DOF on the plane (p(i) = i) whose sign is the parity's.

@@ -16,14 +16,16 @@ Session::Session(int& argc, char**& argv) {
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   MPI_Comm node;
   MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node);
-  int ranks_on_node = 1;
+  int ranks_on_node = 1, node_rank = 0;
   MPI_Comm_size(node, &ranks_on_node);
+  MPI_Comm_rank(node, &node_rank);
   MPI_Comm_free(&node);
+  int first_on_node = node_rank == 0 ? 1 : 0;
+  MPI_Allreduce(&first_on_node, &nodes_, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::max(1, cores / ranks_on_node);
+  shared_threads_ = std::max(1, cores / ranks_on_node);
   blas_threads_ = openblas_get_num_threads(), eigen_threads_ = Eigen::nbThreads();
-  openblas_set_num_threads(std::min(threads, blas_threads_));
-  Eigen::setNbThreads(std::min(threads, eigen_threads_));
+  share_node_cores();
 }
 
 Session::~Session() {
@@ -34,6 +36,11 @@ Session::~Session() {
 void Session::use_node_cores() const {
   openblas_set_num_threads(blas_threads_);
   Eigen::setNbThreads(eigen_threads_);
+}
+
+void Session::share_node_cores() const {
+  openblas_set_num_threads(std::min(shared_threads_, blas_threads_));
+  Eigen::setNbThreads(std::min(shared_threads_, eigen_threads_));
 }
 
 void Session::abort(int status) const {
@@ -53,6 +60,20 @@ void wait_for_all(MPI_Comm communicator) {
   MPI_Request request;
   MPI_Ibarrier(communicator, &request);
   wait_without_polling(request, std::chrono::milliseconds(2));
+}
+
+void send_doubles(const double* data, std::int64_t size, int destination, MPI_Comm communicator) {
+  for (std::int64_t offset = 0; offset < size; offset += kMessageDoubles) {
+    MPI_Send(data + offset, static_cast<int>(std::min(kMessageDoubles, size - offset)), MPI_DOUBLE,
+             destination, 0, communicator);
+  }
+}
+
+void receive_doubles(double* data, std::int64_t size, int source, MPI_Comm communicator) {
+  for (std::int64_t offset = 0; offset < size; offset += kMessageDoubles) {
+    MPI_Recv(data + offset, static_cast<int>(std::min(kMessageDoubles, size - offset)), MPI_DOUBLE, source, 0,
+             communicator, MPI_STATUS_IGNORE);
+  }
 }
 
 CommandChannel::CommandChannel(MPI_Comm ranks) {

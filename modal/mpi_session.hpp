@@ -25,16 +25,22 @@ class Session {
   int rank() const { return rank_; }
   int size() const { return size_; }
   bool root() const { return rank_ == 0; }
+  // The nodes (shared-memory machines) the ranks run on.
+  int nodes() const { return nodes_; }
   // The tool's failure ends the job: MPI_Abort with its exit status (after the tool logged the error), so
   // that no rank waits on it and no artifact is written.
   [[noreturn]] void abort(int status) const;
   // OpenBLAS and Eigen back on the threads they had before the ranks shared the node: rank 0 alone works on
   // (merge, checks, projection, write), the others wait without polling.
   void use_node_cores() const;
+  // OpenBLAS and Eigen on this rank's share of the node's cores again, as when the session began: all ranks
+  // work (the distributed checks and projections, modal/mpi_row_blocks.hpp).
+  void share_node_cores() const;
 
  private:
-  int rank_ = 0, size_ = 1;
+  int rank_ = 0, size_ = 1, nodes_ = 1;
   int blas_threads_ = 1, eigen_threads_ = 1;  // before the ranks shared the node
+  int shared_threads_ = 1;                    // this rank's share of the node's cores
 };
 
 // Until `request` completes, without OpenMPI's busy polling of a blocking call: a waiting rank would take the
@@ -42,6 +48,12 @@ class Session {
 void wait_without_polling(MPI_Request& request, std::chrono::microseconds period);
 // Until every rank of the communicator has come here.
 void wait_for_all(MPI_Comm communicator);
+
+// MPI counts are int: large arrays travel in messages of at most 2^27 doubles (1 GiB) each.
+inline constexpr std::int64_t kMessageDoubles = std::int64_t{1} << 27;
+// `size` doubles to or from one rank, in messages of at most kMessageDoubles.
+void send_doubles(const double* data, std::int64_t size, int destination, MPI_Comm communicator);
+void receive_doubles(double* data, std::int64_t size, int source, MPI_Comm communicator);
 
 // What a group's leader tells the group's other ranks to do (eqs. 2.6o, 5.21): build their part of a matrix
 // (`target`: a symmetry class's pencil), make one of its collective MUMPS calls, or stop.

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <iterator>
 #include <limits>
 #include <map>
@@ -36,8 +35,6 @@ using Index = Eigen::Index;
 // accurate only as a subspace computed in one run (a Ritz vector's angle error is ~ residual / gap), so the
 // two slices are solved again as one (eq. 2.6n).
 constexpr double kBoundaryGap = 1e-4;
-// MPI counts are int: the modes travel in messages of at most 2^27 doubles (1 GiB).
-constexpr Index kMessageDoubles = Index{1} << 27;
 
 struct SymmetryClass;
 
@@ -385,19 +382,6 @@ struct SolvedSlice {
   Index index = 0;
   Pairs modes;
 };
-
-void send_doubles(const double* data, Index size, int destination, MPI_Comm communicator) {
-  for (Index offset = 0; offset < size; offset += kMessageDoubles) {
-    MPI_Send(data + offset, static_cast<int>(std::min(kMessageDoubles, size - offset)), MPI_DOUBLE,
-             destination, 0, communicator);
-  }
-}
-void receive_doubles(double* data, Index size, int source, MPI_Comm communicator) {
-  for (Index offset = 0; offset < size; offset += kMessageDoubles) {
-    MPI_Recv(data + offset, static_cast<int>(std::min(kMessageDoubles, size - offset)), MPI_DOUBLE, source, 0,
-             communicator, MPI_STATUS_IGNORE);
-  }
-}
 
 // Every rank's slices on rank 0, by class and index.
 std::vector<std::vector<Pairs>> gather_slices(std::vector<SolvedSlice>& solved,

@@ -91,9 +91,14 @@ std::vector<Eigen::Index> ReducedModel::rigid_modes() const {
   return out;
 }
 
-ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta,
-                     ModalBase base) {
+ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta, ModalBase base,
+                     const SparseProjection& projection) {
   const Eigen::MatrixXd& phi = modes.shapes;
+  const SparseProjection on_this_process = [&phi](const SparseMatrix& x, const std::vector<Eigen::Index>& j,
+                                                  const DofQuadrature& quadrature) {
+    return project_sparse(x, phi, j, quadrature);
+  };
+  const SparseProjection& projected_on = projection ? projection : on_this_process;
   // Eq. 2.7e: modes of the mirror classes (φ = T_c ψ is exactly even or odd) decouple G̃, Ã, C̃w, K̃cw
   // exactly: each class's block alone, over its representative DOFs (a quarter of the whole projection's
   // flops), the blocks between the classes exact zeros, so the solver sees the two blocks
@@ -102,7 +107,7 @@ ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::Ve
   const std::optional<Eigen::VectorXi> parity =
       fe.mirror ? mode_parities(*fe.mirror, phi, pure_class) : std::nullopt;
   auto projected = [&](const SparseMatrix& x, const char* what) {
-    return parity ? project_by_class(x, phi, *parity, *fe.mirror, what) : project_sparse(x, phi);
+    return parity ? project_by_class(x, *parity, *fe.mirror, what, projected_on) : projected_on(x, {}, {});
   };
   return ReducedModel{
       modes.omega,

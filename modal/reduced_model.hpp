@@ -63,9 +63,10 @@ struct ReducedModel {
 };
 
 // Projection of the FE matrices on the modes (eq. 2.7), the mirror classes exactly decoupled (eq. 2.7e);
-// `zeta` one per mode; `base` what the modes diagonalise (free: Kw projected too, eq. 2.8a).
+// `zeta` one per mode; `base` what the modes diagonalise (free: Kw projected too, eq. 2.8a); `projection`
+// forms each ΦᵀXΦ (none: project_sparse on this process; over MPI, modal/mpi_row_blocks.hpp).
 ReducedModel project(const FeModel& fe, const EigenPairs& modes, const Eigen::VectorXd& zeta,
-                     ModalBase base = ModalBase::attached);
+                     ModalBase base = ModalBase::attached, const SparseProjection& projection = {});
 
 // The stiffness whose modes the base holds: K + Kw (attached) or K (free).
 SparseMatrix base_stiffness(const FeModel& fe, ModalBase base);

@@ -8,7 +8,10 @@ the ranks to the classes as the tool does (docs/formulation.md eq. 2.6m: ranks 0
 rank the class with the most modes per rank), hands out the same slices with the same measured times (each
 rank its class's next slice from the top down, then the other class's), and prints which rank solves which slice and the
 predicted critical path: limit counts + boundaries (one factorisation per boundary and round, over the class's
-ranks) + the last rank's end + the merge. For the run's own rank count the measured solve phase is printed
+ranks) + the last rank's end + the merge; then to the artifact: the check and the projections and the write
+(rank 0). On one node (N up to --ranks-per-node) rank 0 checks and projects on the node's cores, as measured;
+on more nodes the ranks do by blocks of rows (eq. 2.7g): their measured flops scaled by the node's share of the
+ranks, plus rank 0 sending the rows (the time measured when the run spread them, else 0: say so). For the run's own rank count the measured solve phase is printed
 next to the prediction (the check of the model). The same slices: more ranks than slices only shorten the path
 to the largest slice; choose --slice-modes ~ modes per class / ranks per class for N beyond that.
 
@@ -26,10 +29,15 @@ LIMIT = re.compile(r"mpi: \d+ modes below [\d.e+]+ Hz on (\d+) ranks \(counted i
 PLACED = re.compile(r"mpi: slice boundaries placed in ([\d.e+-]+) s")
 DONE = re.compile(r"mpi: rank (\d+) solved \d+ slices in [\d.e+-]+ s, done at ([\d.e+-]+) s")
 MERGED = re.compile(r"mpi: modes gathered and merged in ([\d.e+-]+) s")
+SENT = re.compile(r"mpi: the modes' rows sent to the ranks in ([\d.e+-]+) s")
+CHECKED = re.compile(r"checked the residuals and M-orthonormality in ([\d.e+-]+) s")
+PROJECTED = re.compile(r"projected [\w, ]+ in ([\d.e+-]+) s")
+WROTE = re.compile(r"wrote the artifact in ([\d.e+-]+) s")
 
 
 def read_log(path):
-    run = {"slices": {}, "classes": {}, "limit": 0.0, "placed": 0.0, "done": {}, "merged": 0.0, "ranks": 1}
+    run = {"slices": {}, "classes": {}, "limit": 0.0, "placed": 0.0, "done": {}, "merged": 0.0, "ranks": 1,
+           "sent": 0.0, "checked": 0.0, "projected": 0.0, "wrote": 0.0}
     with open(path, errors="replace") as log:
         for line in log:
             if m := SLICE.search(line):
@@ -47,6 +55,11 @@ def read_log(path):
                 run["done"][int(m.group(1))] = float(m.group(2))
             elif m := MERGED.search(line):
                 run["merged"] = float(m.group(1))
+            else:
+                for key, pattern in (("sent", SENT), ("checked", CHECKED), ("projected", PROJECTED),
+                                     ("wrote", WROTE)):
+                    if m := pattern.search(line):
+                        run[key] = float(m.group(1))
     if not run["slices"]:
         raise SystemExit(f"{path}: no 'mpi: rank r, <class> slice' lines (a log of bin/mpi/railmodal-eigs?)")
     return run
@@ -91,6 +104,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("log")
     parser.add_argument("--ranks", type=int, nargs="+", default=[4, 16, 64])
+    parser.add_argument("--ranks-per-node", type=int, default=2, help="ranks on one node (this machine: 2)")
     args = parser.parse_args()
     run = read_log(args.log)
     names = [name for name in ("even", "odd", "whole") if name in run["classes"]]
@@ -100,7 +114,9 @@ def main():
     print(f"{args.log}: {measured_ranks} ranks; " + ", ".join(
         f"{name} {modes[c]} modes in {len(times[c])} slices ({sum(times[c]):.1f} s, largest {max(times[c]):.1f} s)"
         for c, name in enumerate(names)))
-    print(f"limit counts {run['limit']:.1f} s, boundaries {run['placed']:.1f} s, merge {run['merged']:.1f} s")
+    print(f"limit counts {run['limit']:.1f} s, boundaries {run['placed']:.1f} s, merge {run['merged']:.1f} s; "
+          f"rows sent {run['sent']:.1f} s, check {run['checked']:.1f} s (with the sending), projections "
+          f"{run['projected']:.1f} s, write {run['wrote']:.1f} s")
     measured_plan = plan_ranks(modes, measured_ranks)
     measured_ranks_of = [max(1, measured_plan.count(c)) for c in range(len(names))]
     for size in sorted(set([measured_ranks] + args.ranks)):
@@ -110,8 +126,17 @@ def main():
         boundaries = max(math.ceil(len(times[c]) / max(1, plan.count(c))) /
                          math.ceil(len(times[c]) / measured_ranks_of[c]) for c in range(len(names)))
         path = run["limit"] + boundaries * run["placed"] + max(end) + run["merged"]
+        # The check and projections: on rank 0's node as measured, or by blocks of rows over the nodes (their
+        # flops split, not the sending).
+        flops = run["checked"] - run["sent"] + run["projected"]
+        node = min(measured_ranks, args.ranks_per_node) if run["sent"] > 0 else args.ranks_per_node
+        spread = size > args.ranks_per_node
+        checks = run["sent"] + flops * node / size if spread else flops
+        artifact = path + checks + run["wrote"]
         print(f"\n{size} ranks: solve phase {max(end):.1f} s (ranks busy {min(end):.1f}-{max(end):.1f} s), "
-              f"critical path {path:.1f} s to the merged modes")
+              f"critical path {path:.1f} s to the merged modes, {artifact:.1f} s to the artifact")
+        if spread and run["sent"] == 0:
+            print("  (spread over the nodes: the run did not send the rows, their time is left out)")
         if size == measured_ranks and run["done"]:
             print(f"  measured solve phase {max(run['done'].values()):.1f} s")
         if size <= 16:

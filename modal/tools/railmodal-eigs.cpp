@@ -26,8 +26,9 @@
 // --base free solves K φ = ω² M φ instead (a free wheelset's six rigid-body modes) and stores ΦᵀKwΦ, the
 // suspension (or bed) as a projected coupling stiffness (eq. 2.8a).
 // Built with RAILMODAL_WITH_MPI (build/bin/mpi/railmodal-eigs, the same options): the slicing solver's
-// symmetry classes and slices over the MPI ranks (modal/mpi_slicing.hpp), the checks, projection and
-// artifact on rank 0; a dense solve on rank 0 alone. A failure on any rank ends the job (MPI_Abort).
+// symmetry classes and slices over the MPI ranks (modal/mpi_slicing.hpp), the modes merged on rank 0, the
+// checks and projections by blocks of rows over the ranks (modal/mpi_row_blocks.hpp), the artifact written
+// by rank 0; a dense solve on rank 0 alone. A failure on any rank ends the job (MPI_Abort).
 // --ranks-per-slice G: groups of G ranks, each factorising its slices' pencils with the distributed MUMPS
 // (eq. 2.6o), when one factorisation does not fit one rank's memory.
 #include <algorithm>
@@ -46,6 +47,10 @@
 #include "modal/reduced_model.hpp"
 #include "modal/slicing_eigensolver.hpp"
 #ifdef RAILMODAL_WITH_MPI
+#include <optional>
+#include <vector>
+
+#include "modal/mpi_row_blocks.hpp"
 #include "modal/mpi_slicing.hpp"
 #endif
 
@@ -121,6 +126,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "none"}));
 #ifdef RAILMODAL_WITH_MPI
   int ranks_per_slice = 1;
+  std::string spread_checks = "auto";
+  tool.not_recorded(
+      tool.app()
+          .add_option(
+              "--spread-checks", spread_checks,
+              "check and project the modes by blocks of rows over the ranks (eq. 2.7g): always; never "
+              "(rank 0 alone, on its node's cores); auto: when the ranks span more than one node")
+          ->check(CLI::IsMember({"auto", "always", "never"})));
   tool.not_recorded(
       tool.app()
           .add_option("--ranks-per-slice", ranks_per_slice,
@@ -180,19 +193,44 @@ int main(int argc, char** argv) {
 #endif
     railmodal::modal::EigenPairs pairs = (split ? *split : *solver).lowest_modes(stiffness, fe.M, selection);
 #ifdef RAILMODAL_WITH_MPI
-    if (!mpi.root()) return;  // rank 0 checks, projects and writes
+    // Over the ranks, or on rank 0 alone: on one node it has the node's cores for the same flops without
+    // sending the modes' rows (auto).
+    const bool spread = uses_slicing(solver_name, fe.dof_count()) && mpi.size() > 1 &&
+                        (spread_checks == "always" || (spread_checks == "auto" && mpi.nodes() > 1));
+    if (!mpi.root() && !spread) return;  // rank 0 checks, projects and writes
+    const bool root = mpi.root();        // the other ranks have no modes
+#else
+    const bool root = true;
 #endif
-    railmodal::log::info("solved for ", pairs.omega.size(), " modes in ", clock.lap(), " s");
+    if (root) railmodal::log::info("solved for ", pairs.omega.size(), " modes in ", clock.lap(), " s");
 
     // 4. Check every mode independently of the solver (eq. 2.7), the zero-frequency ones by their
     //    rigid-body content (eqs. 2.7b–2.7d), separated first where the solver mixed rigid-body motions
-    //    with other zero modes.
+    //    with other zero modes. Spread over the ranks, each sums over its block of rows (eq. 2.7g), and rank
+    //    0 projects the same way in step 5 while the others serve it.
     const Eigen::MatrixXd rigid_fields = railmodal::modal::rigid_body_fields(fe);
-    if (railmodal::modal::separate_rigid_modes(stiffness, fe.M, rigid_fields, pairs)) {
+    if (root && railmodal::modal::separate_rigid_modes(stiffness, fe.M, rigid_fields, pairs)) {
       railmodal::log::info("separated the zero-frequency modes into rigid-body motions and the rest");
     }
-    const railmodal::modal::ModeQuality quality =
-        railmodal::modal::mode_quality(stiffness, fe.M, pairs, rigid_fields);
+    railmodal::modal::ModeQuality quality;
+    railmodal::modal::SparseProjection projection;  // none: on this process
+#ifdef RAILMODAL_WITH_MPI
+    std::optional<railmodal::modal::mpi::RowBlocks> blocks;
+    if (spread) {
+      mpi.share_node_cores();  // all ranks work again
+      blocks.emplace(MPI_COMM_WORLD,
+                     std::vector<const railmodal::modal::SparseMatrix*>{&stiffness, &fe.M, &fe.G, &fe.A,
+                                                                        &fe.Cw, &fe.Kcw, &fe.Kw},
+                     pairs);
+      quality = blocks->quality(stiffness, fe.M, rigid_fields);
+      if (!root) {
+        blocks->serve();
+        return;
+      }
+      projection = blocks->projection();
+    }
+#endif
+    if (!projection) quality = railmodal::modal::mode_quality(stiffness, fe.M, pairs, rigid_fields);
     railmodal::modal::require_accurate(quality);
     if (quality.rigid_count > 0) {
       double lambda = 0.0, beta = 0.0, defect = 0.0;
@@ -212,7 +250,10 @@ int main(int argc, char** argv) {
     // 5. Project the moving-frame and bed matrices on the modes (eq. 2.7); the modes of a mirror split give
     //    matrices with exact zeros between the classes (eq. 2.7e), which the solver steps block by block.
     const railmodal::modal::ReducedModel model = railmodal::modal::project(
-        fe, pairs, Eigen::VectorXd::Constant(pairs.omega.size(), modal_damping), base);
+        fe, pairs, Eigen::VectorXd::Constant(pairs.omega.size(), modal_damping), base, projection);
+#ifdef RAILMODAL_WITH_MPI
+    if (blocks) blocks->stop();
+#endif
     railmodal::log::info("projected G, A, Cw, Kcw", base == railmodal::modal::ModalBase::free ? ", Kw" : "",
                          " in ", clock.lap(), " s");
 
