@@ -68,7 +68,9 @@ TEST_F(MpiEigs, ChecksAndProjectionsByRowBlocksAsOnOneProcess) {
     SCOPED_TRACE(what);
     const double scale = theirs->cwiseAbs().maxCoeff();
     EXPECT_GT(scale, 0.0);
-    EXPECT_LT((*mine - *theirs).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    const double deviation = (*mine - *theirs).cwiseAbs().maxCoeff() / scale;
+    EXPECT_LT(deviation, 1e-12);
+    std::printf("%s: %.2e of its largest entry\n", what, deviation);
     for (Eigen::Index r = 0; r < parity.size(); ++r) {
       for (Eigen::Index c = 0; c < parity.size(); ++c) {
         if (parity(r) != parity(c)) {
@@ -85,7 +87,9 @@ TEST_F(MpiEigs, ChecksAndProjectionsByRowBlocksAsOnOneProcess) {
                                      {"zero_backward_error", &quality.zero_backward_error}}) {
     SCOPED_TRACE(what);
     const Eigen::VectorXd mine = reader.read_vector(what);
-    EXPECT_LT(((mine - *theirs).cwiseAbs().array() / theirs->cwiseAbs().array()).maxCoeff(), 1e-12);
+    const double deviation = ((mine - *theirs).cwiseAbs().array() / theirs->cwiseAbs().array()).maxCoeff();
+    EXPECT_LT(deviation, 1e-12);
+    std::printf("%s: %.2e (relative)\n", what, deviation);
   }
   // c ∈ [0, 1], ~1e-30 for the flexible modes (round-off): absolute.
   EXPECT_LT((reader.read_vector("rigid_content") - quality.rigid_content).cwiseAbs().maxCoeff(), 1e-12);
