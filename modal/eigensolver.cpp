@@ -72,7 +72,11 @@ Symmetry symmetry_of(const std::array<double, 3>& norms) {
 }
 
 Symmetry symmetry_of(const Sparse& a) {
-  return symmetry_of(symmetry_norms(a, 0, a.cols()));
+  const Sparse at = a.transpose();
+  // |A + Aᵀ| only when A is not symmetric: one sparse sum per call, as projections make several.
+  std::array<double, 3> norms{one_norm(a), one_norm(a - at), std::numeric_limits<double>::infinity()};
+  if (symmetry_of(norms) != Symmetry::symmetric) norms[2] = one_norm(a + at);
+  return symmetry_of(norms);
 }
 
 namespace {
