@@ -20,6 +20,11 @@ MUMPS_INT own_communicator() {
 }
 #endif
 constexpr int kWorkspaceRetries = 3;
+// ICNTL(7) = 5 asks for METIS, the smallest factors on the rail meshes where MUMPS has it (quick rail: 2.6e7
+// entries). Debian's MUMPS 5.5 is built without METIS and then makes its own choice (INFOG(7): SCOTCH on the
+// rails' pencils and K_eq, AMF on small matrices), whose SCOTCH orderings can differ between identical runs
+// (docs/validation.md, "The static stage on MPI").
+constexpr MUMPS_INT kMetisOrdering = 5;
 
 }  // namespace
 
@@ -30,6 +35,7 @@ MumpsInstance::MumpsInstance(MUMPS_INT sym, const MumpsGroup* group) {
   call(-1);                                         // initialise
   for (int stream : {1, 2, 3}) icntl(stream) = -1;  // silent: failures become NumericalError
   icntl(4) = 0;
+  icntl(7) = kMetisOrdering;
 }
 
 MumpsInstance::~MumpsInstance() {
@@ -48,6 +54,13 @@ void MumpsInstance::factorize() {
     if (!short_workspace || attempt == kWorkspaceRetries) return;
     icntl(14) *= 2;
   }
+}
+
+void MumpsInstance::solve(double* x, Eigen::Index columns) {
+  id.rhs = x;
+  id.nrhs = static_cast<MUMPS_INT>(columns);
+  id.lrhs = id.n;
+  call(3);
 }
 
 double MumpsInstance::factor_entries() const {

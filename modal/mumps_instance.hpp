@@ -1,10 +1,12 @@
 // One MUMPS instance (DMUMPS_STRUC_C) and what every caller of MUMPS shares: the communicator of this
-// process alone, silent output, the factorisation with workspace growth, timing. Internal to the libraries
+// process alone, silent output, the fill-reducing ordering, the factorisation with workspace growth, the
+// solve, timing. Internal to the libraries
 // that call MUMPS (railmodal_mumps, railmodal_mumps_mpi: modal/CMakeLists.txt), built once per MUMPS build.
 #pragma once
 
 #include <dmumps_c.h>
 
+#include <Eigen/Core>
 #include <chrono>
 
 #include "modal/mumps_group.hpp"
@@ -23,6 +25,9 @@ class MumpsInstance {
   MUMPS_INT& icntl(int i) { return id.icntl[i - 1]; }
   MUMPS_INT infog(int i) const { return id.infog[i - 1]; }
   void call(MUMPS_INT job);
+  // JOB = 3 for `columns` right-hand sides: x (n x columns, column-major) on the host, overwritten by the
+  // solutions (centralised); the other ranks of a group pass null. INFOG(1) < 0 on failure.
+  void solve(double* x, Eigen::Index columns);
   // JOB = 2, the workspace estimated by the analysis grown and the call repeated when it was short (INFOG(1)
   // = -8 or -9, delayed pivots); INFOG is known on every rank of a group, which all retry together.
   void factorize();

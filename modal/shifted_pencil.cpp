@@ -14,7 +14,6 @@ namespace railmodal::modal {
 namespace {
 
 constexpr MUMPS_INT kGeneralSymmetric = 2;  // SYM = 2: LDLᵀ with 1x1 and 2x2 pivots, any inertia
-constexpr MUMPS_INT kMetisOrdering = 5;     // the smallest factors on the rail meshes (quick: 2.6e7 entries)
 
 }  // namespace
 
@@ -63,7 +62,6 @@ void ShiftedPencil::Mumps::analyse(const Eigen::SparseMatrix<double>& stiffness,
 
   instance = std::make_unique<MumpsInstance>(kGeneralSymmetric, group.distributed() ? &group : nullptr);
   MumpsInstance& m = *instance;
-  m.icntl(7) = kMetisOrdering;
   m.icntl(13) = 1;  // root front factored like the others, so INFOG(12) counts every negative pivot
   m.icntl(24) = 1;  // detect null pivots: σ on an eigenvalue
   m.id.n = static_cast<MUMPS_INT>(stiffness.rows());
@@ -139,10 +137,7 @@ void ShiftedPencil::solve(double* x, Eigen::Index columns) {
   m.group.announce_call(Call::solve, m.sigma, columns);
   const TimedScope timed(m.solve_seconds);
   MumpsInstance& mumps = *m.instance;
-  mumps.id.rhs = m.group.leader() ? x : nullptr;  // centralised right-hand sides and solution
-  mumps.id.nrhs = static_cast<MUMPS_INT>(columns);
-  mumps.id.lrhs = mumps.id.n;
-  mumps.call(3);
+  mumps.solve(m.group.leader() ? x : nullptr, columns);
   if (mumps.infog(1) < 0) {
     throw NumericalError(log::cat("shifted pencil: MUMPS solve failed (INFOG(1) = ", mumps.infog(1), ")"));
   }

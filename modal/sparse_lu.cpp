@@ -11,8 +11,7 @@ namespace railmodal::modal {
 
 namespace {
 
-constexpr MUMPS_INT kUnsymmetric = 0;    // SYM = 0: LU with partial (threshold) pivoting
-constexpr MUMPS_INT kMetisOrdering = 5;  // as for the shifted pencils: the rail's and wheelset's meshes
+constexpr MUMPS_INT kUnsymmetric = 0;  // SYM = 0: LU with partial (threshold) pivoting
 
 }  // namespace
 
@@ -33,7 +32,6 @@ void SparseLU::Mumps::factorize(const Eigen::SparseMatrix<double>& matrix) {
   group.announce_call(MumpsGroup::Call::factorize, 0.0, 0);
   instance = std::make_unique<MumpsInstance>(kUnsymmetric, group.distributed() ? &group : nullptr);
   MumpsInstance& m = *instance;
-  m.icntl(7) = kMetisOrdering;
   m.icntl(24) = 1;  // detect null pivots: a singular K_eq (V critical)
   if (group.leader()) {
     rows.reserve(static_cast<size_t>(matrix.nonZeros()));
@@ -87,11 +85,8 @@ void SparseLU::solve(double* x, Eigen::Index columns, bool transposed) {
   m.group.announce_call(transposed ? MumpsGroup::Call::solve_transposed : MumpsGroup::Call::solve, 0.0,
                         columns);
   MumpsInstance& mumps = *m.instance;
-  mumps.icntl(9) = transposed ? 0 : 1;            // ICNTL(9) = 1: A x = b; otherwise Aᵀ x = b
-  mumps.id.rhs = m.group.leader() ? x : nullptr;  // centralised right-hand sides and solution
-  mumps.id.nrhs = static_cast<MUMPS_INT>(columns);
-  mumps.id.lrhs = mumps.id.n;
-  mumps.call(3);
+  mumps.icntl(9) = transposed ? 0 : 1;  // ICNTL(9) = 1: A x = b; otherwise Aᵀ x = b
+  mumps.solve(m.group.leader() ? x : nullptr, columns);
   if (mumps.infog(1) < 0)
     throw NumericalError(log::cat("sparse LU: MUMPS solve failed (INFOG(1) = ", mumps.infog(1), ")"));
 }

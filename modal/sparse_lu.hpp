@@ -1,8 +1,8 @@
-// The LU factorisation of a sparse square matrix, non-symmetric in its values, by MUMPS (SYM = 0, METIS
-// ordering): the static stage's K_eq(V) (docs/formulation.md §5, eqs. 5.20–5.21). One factorisation serves
-// the solves with the matrix and with its transpose (MUMPS's ICNTL(9)). In the MPI build the factorisation
-// can be spread over the ranks of a group (eq. 5.21): the matrix and the right-hand sides on the leader, the
-// fronts over the ranks.
+// The LU factorisation of a sparse square matrix, non-symmetric in its values, by MUMPS (SYM = 0, its
+// fill-reducing ordering, modal/mumps_instance.hpp): the static stage's K_eq(V) (docs/formulation.md §5,
+// eqs. 5.20–5.21). One factorisation serves the solves with the matrix and with its transpose (MUMPS's
+// ICNTL(9)). In the MPI build the factorisation can be spread over the ranks of a group (eq. 5.21): the
+// matrix and the right-hand sides on the leader, the fronts over the ranks.
 #pragma once
 
 #include <Eigen/Core>
